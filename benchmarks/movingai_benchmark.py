@@ -22,10 +22,9 @@ from ompl import util as ou
 from timing import best_of
 
 from gridplan_ompl import load_robot
-from gridplan_ompl.cli.movingai import solve_queries
 from gridplan_ompl.grid.directions import DIRECTIONS
 from gridplan_ompl.grid.moves import neighbour
-from gridplan_ompl.queries import QuerySolver
+from gridplan_ompl.queries import QuerySolver, solve_queries
 from gridplan_ompl.world import MovingAIQuery, load_movingai_map, load_movingai_queries
 
 MAPS = Path(__file__).resolve().parent.parent / "tests" / "data" / "movingai"

@@ -2,27 +2,33 @@
 
 ``gridplan plan`` solves one query and ``gridplan movingai`` a whole scenario file this
 way: one SimpleSetup and one planner for the world (a grid planner builds its search
-graph on the first query and keeps it), each query solved under its own time limit.
+graph on the first query and keeps it), each query solved under its own time limit. On a
+Dask cluster the queries are split into contiguous chunks, each solved so by one worker.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from .benchmark.planners import PLANNER_FACTORIES
+from .benchmark.planners import make_planner
 from .checks import Point, positive_number
 from .errors import GridplanInputError
 from .planners import GridPlanner
 from .problem import make_setup, on_floor
-from .robot import Robot
+from .robot import Robot, load_robot
 from .trajectory.inputs import path_points
-from .world import World
+from .world import MovingAIQuery, OccupancyWorld, World
+
+if TYPE_CHECKING:
+    from .cluster import Cluster
 
 
 @dataclass(frozen=True)
@@ -36,15 +42,6 @@ class QueryResult:
     expanded: int | None
     planning_time: float
     path: np.ndarray
-
-
-def make_planner(name: str, si: ob.SpaceInformation, resolution: float) -> ob.Planner:
-    """The planner ``name`` of ``PLANNER_FACTORIES`` (grid planners at ``resolution``)."""
-    if name not in PLANNER_FACTORIES:
-        raise GridplanInputError(
-            f"unknown planner {name!r}; choose one of {', '.join(PLANNER_FACTORIES)}"
-        )
-    return PLANNER_FACTORIES[name](si, resolution)
 
 
 class QuerySolver:
@@ -115,3 +112,52 @@ class QuerySolver:
             path.append(state)
         og.PathSimplifier(self.si).simplifyMax(path)
         return path
+
+
+def solve_queries(
+    world: OccupancyWorld, queries: Sequence[MovingAIQuery], planner: str, time_limit: float
+) -> list[QueryResult]:
+    """Each query solved in turn on the map's own cells with one planner."""
+    first = queries[0]
+    solver = QuerySolver(
+        world, load_robot(), planner, world.resolution, time_limit, first.start, first.goal
+    )
+    return [solver.solve(query.start, query.goal) for query in queries]
+
+
+def solve_queries_on(
+    cluster: Cluster,
+    load_world: Callable[[], OccupancyWorld],
+    queries: Sequence[MovingAIQuery],
+    planner: str,
+    time_limit: float,
+) -> list[QueryResult]:
+    """``solve_queries`` on a Dask cluster: the queries in as many contiguous chunks as the
+    cluster runs tasks at once, each chunk on one worker, which loads the world with
+    ``load_world()`` (a callable that pickles: ``functools.partial(load_movingai_map,
+    path)``) and builds its search graph once. The results come back in the queries' order.
+    """
+    from .cluster import Task, dask_client, run_tasks, worker_slots
+
+    with dask_client(cluster) as client:
+        chunks = np.array_split(np.arange(len(queries)), min(worker_slots(client), len(queries)))
+        tasks = [
+            Task(
+                f"queries {chunk[0] + 1}-{chunk[-1] + 1} of {len(queries)}",
+                _solve_loaded,
+                (load_world, queries[chunk[0] : chunk[-1] + 1], planner, time_limit),
+            )
+            for chunk in chunks
+        ]
+        solved = run_tasks(client, tasks)
+    return [result for chunk in solved for result in chunk]
+
+
+def _solve_loaded(
+    load_world: Callable[[], OccupancyWorld],
+    queries: Sequence[MovingAIQuery],
+    planner: str,
+    time_limit: float,
+) -> list[QueryResult]:
+    """One chunk, on its worker."""
+    return solve_queries(load_world(), queries, planner, time_limit)

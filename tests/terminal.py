@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import os
 import pty
@@ -28,6 +29,7 @@ ANSI = re.compile(r"\x1b\[[0-9;?]*[A-Za-z]")
 class TerminalRun:
     returncode: int
     output: str  # everything written to the terminal, stdout and stderr, ANSI codes removed
+    session: int  # the command's session id: every process it started is in that session
 
     def lines(self) -> list[str]:
         """The lines as the terminal shows them: a carriage return redraws its line."""
@@ -41,7 +43,8 @@ def gridplan_in_terminal(
     timeout: float = 240.0,
 ) -> TerminalRun:
     """Run ``gridplan ARGS`` with a terminal as stdout and stderr; once ``interrupt_after``
-    has been shown, wait ``delay`` seconds and press Ctrl-C (send SIGINT)."""
+    has been shown, wait ``delay`` seconds and press Ctrl-C (send SIGINT to the command's
+    process group, as a terminal does: its worker processes get it too)."""
     leader, follower = pty.openpty()
     # A new pseudo-terminal is 0 x 0; give it the size of an ordinary terminal window.
     fcntl.ioctl(follower, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
@@ -59,7 +62,8 @@ def gridplan_in_terminal(
     try:
         while time.monotonic() < deadline:
             if interrupt_at is not None and time.monotonic() >= interrupt_at:
-                process.send_signal(signal.SIGINT)
+                with contextlib.suppress(ProcessLookupError):  # it has already ended
+                    os.killpg(process.pid, signal.SIGINT)
                 interrupt_at, interrupt_after = None, None
             ready, _, _ = select.select([leader], [], [], 0.05)
             if ready:
@@ -78,4 +82,4 @@ def gridplan_in_terminal(
             process.kill()
             process.wait()
         os.close(leader)
-    return TerminalRun(returncode, ANSI.sub("", output.decode(errors="replace")))
+    return TerminalRun(returncode, ANSI.sub("", output.decode(errors="replace")), process.pid)

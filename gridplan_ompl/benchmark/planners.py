@@ -7,6 +7,7 @@ from collections.abc import Callable
 from ompl import base as ob
 from ompl import geometric as og
 
+from ..errors import GridplanInputError
 from ..planners import GridAStar, JumpAStar, JumpPointSearch, ModifiedAStar, ThetaStar
 from .paper import PAPER_PLANNERS
 
@@ -29,3 +30,12 @@ PLANNER_FACTORIES: dict[str, PlannerFactory] = {
 }
 # The grid planners: the paper's three, then those beyond the paper.
 GRID_PLANNERS = (*PAPER_PLANNERS, "JumpPointSearch", "ThetaStar")
+
+
+def make_planner(name: str, si: ob.SpaceInformation, resolution: float) -> ob.Planner:
+    """The planner ``name`` of ``PLANNER_FACTORIES`` (grid planners at ``resolution``)."""
+    if name not in PLANNER_FACTORIES:
+        raise GridplanInputError(
+            f"unknown planner {name!r}; choose one of {', '.join(PLANNER_FACTORIES)}"
+        )
+    return PLANNER_FACTORIES[name](si, resolution)

@@ -1,16 +1,19 @@
 """Run a planner-comparison study: ompl.tools.Benchmark experiments per case, then outputs.
 
 Each case is one experiment with every planner on the study's grid and, when grid
-planners take part, a second one with them on the paper's grid (for Table I). Everything
-is written into a staging folder beside the destination and moved into place only once
-complete, so an interrupted study never leaves files that look finished.
+planners take part, a second one with them on the paper's grid (for Table I). The
+experiments run in this process, or on a Dask cluster (distributed.py). Everything is
+written into a staging folder beside the destination and moved into place only once
+complete, so an interrupted or failed study never leaves files that look finished.
 """
 
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
-from dataclasses import dataclass
+import tempfile
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -36,11 +39,12 @@ from ..world import (
 from .figures import write_figures
 from .interrupts import DeferredInterrupt
 from .paper import PAPER_PLANNERS, paper_resolution
-from .planners import PLANNER_FACTORIES
+from .planners import PLANNER_FACTORIES, make_planner
 from .recorder import ExecutedRun, PlannerEvent, RunRecorder, run_benchmark
 from .table import write_table
 
 if TYPE_CHECKING:
+    from ..cluster import Cluster
     from ..trajectory import Trajectory
 
 # The lab's cases, the paper's three; another world's study takes every scenario of its
@@ -99,7 +103,7 @@ class _Study:
 
 
 @dataclass(frozen=True)
-class _Experiment:
+class Experiment:
     """One ompl.tools.Benchmark of a study: some planners on one case at one resolution."""
 
     case: str
@@ -113,17 +117,28 @@ class _Experiment:
         return f"{self.case}-paper-grid" if self.paper_grid else self.case
 
 
-def run_study(config: StudyConfig, show_progress: bool = True) -> StudyResult:
+def run_study(
+    config: StudyConfig, show_progress: bool = True, cluster: Cluster | None = None
+) -> StudyResult:
     """Benchmark every planner on every case; write logs, database, table and figures.
 
-    A Ctrl-C (KeyboardInterrupt) takes effect at once, or at the end of the run during a
-    run of one of OMPL's planners (see interrupts.py), and leaves no study folder behind.
+    Without ``cluster`` the experiments run in this process, one after another; with one,
+    as tasks on that Dask cluster (see distributed.py), a failed task raising
+    GridplanTaskError. A Ctrl-C (KeyboardInterrupt) takes effect at once, or in this
+    process at the end of the run during a run of one of OMPL's planners (see
+    interrupts.py), and leaves no study folder behind.
     """
     study = _resolve(config)
     destination = Path(config.out) / study.name
     fix = "choose another --name or pass --force"
     with staged_folder(destination, config.force, fix) as staging:
-        logs, recorders = _run_experiments(config, study, staging, show_progress)
+        experiments = _experiments(config, study)
+        if cluster is None:
+            logs, recorders = _run_experiments(config, study, experiments, staging, show_progress)
+        else:
+            logs, recorders = _run_experiments_on(
+                cluster, config, study, experiments, staging, show_progress
+            )
         database = staging / f"{study.name}.db"
         with contextlib.redirect_stdout(io.StringIO()):  # it prints a line per planner
             ot.readBenchmarkLog(str(database), [str(log) for log in logs], False)
@@ -181,6 +196,11 @@ def _resolve(config: StudyConfig) -> _Study:
     )
 
 
+# A worker resolves a study once for all the tasks of it that it runs (the lab's mesh
+# takes seconds to load).
+_resolved = functools.lru_cache(maxsize=1)(_resolve)
+
+
 def _check_names(kind: str, given: tuple[str, ...], known: list[str]) -> None:
     """Each of ``given`` is one of ``known``, at least one is given, none twice."""
     shown = ", ".join(known[:10]) + (f", ... ({len(known)} in all)" if len(known) > 10 else "")
@@ -195,17 +215,26 @@ def _check_names(kind: str, given: tuple[str, ...], known: list[str]) -> None:
         raise GridplanInputError(f"{kind}s listed twice: {', '.join(repeated)}")
 
 
-def _run_experiments(
-    config: StudyConfig, study: _Study, staging: Path, show_progress: bool
-) -> tuple[list[Path], dict[str, RunRecorder]]:
-    """Every experiment of the study: their logs, and the recorders of the main ones."""
+def _experiments(config: StudyConfig, study: _Study) -> list[Experiment]:
+    """The study's experiments, in the order of its cases."""
     paper_planners = tuple(p for p in config.planners if p in PAPER_PLANNERS)
     paper_grid = paper_resolution(study.robot)
     experiments = []
     for case in study.scenarios:
-        experiments.append(_Experiment(case, config.planners, study.resolution, False))
+        experiments.append(Experiment(case, config.planners, study.resolution, False))
         if paper_planners and study.paper_grid:
-            experiments.append(_Experiment(case, paper_planners, paper_grid, True))
+            experiments.append(Experiment(case, paper_planners, paper_grid, True))
+    return experiments
+
+
+def _run_experiments(
+    config: StudyConfig,
+    study: _Study,
+    experiments: list[Experiment],
+    staging: Path,
+    show_progress: bool,
+) -> tuple[list[Path], dict[str, RunRecorder]]:
+    """Every experiment of the study: their logs, and the recorders of the main ones."""
     executed = _executed_run(study) if config.simulate else None
     total = config.runs * sum(len(e.planners) for e in experiments)
     logs, recorders = [], {}
@@ -235,13 +264,51 @@ def _run_experiments(
     return logs, recorders
 
 
+def _run_experiments_on(
+    cluster: Cluster,
+    config: StudyConfig,
+    study: _Study,
+    experiments: list[Experiment],
+    staging: Path,
+    show_progress: bool,
+) -> tuple[list[Path], dict[str, RunRecorder]]:
+    """``_run_experiments`` on a Dask cluster: the same logs, and recorders of the same data."""
+    from .distributed import run_experiments
+
+    logs, recorders = [], {}
+    results = run_experiments(cluster, config, experiments, show_progress)
+    for experiment, (text, recorder) in zip(experiments, results, strict=True):
+        log = staging / _log_name(study, experiment)
+        log.write_text(text)
+        logs.append(log)
+        if not experiment.paper_grid:
+            recorders[experiment.case] = recorder
+    return logs, recorders
+
+
+def run_experiment_task(config: StudyConfig, experiment: Experiment) -> tuple[str, RunRecorder]:
+    """``experiment`` run where only the study's description is at hand (a Dask worker):
+    its log text and its recorder's plain data (without the robot and the simulator)."""
+    study = _resolved(config)
+    executed = _executed_run(study) if config.simulate else None
+    with tempfile.TemporaryDirectory(prefix="gridplan-") as folder:
+        log, recorder = _run_experiment(
+            config, study, experiment, Path(folder), None, None, executed
+        )
+        return log.read_text(), replace(recorder, robot=None, executed=None)
+
+
+def _log_name(study: _Study, experiment: Experiment) -> str:
+    return f"{study.name}.{experiment.name}.log"
+
+
 def _run_experiment(
     config: StudyConfig,
     study: _Study,
-    experiment: _Experiment,
+    experiment: Experiment,
     staging: Path,
-    before_run: PlannerEvent,
-    after_run: PlannerEvent,
+    before_run: PlannerEvent | None,
+    after_run: PlannerEvent | None,
     executed: ExecutedRun | None,
 ) -> tuple[Path, RunRecorder]:
     scenario = study.scenarios[experiment.case]
@@ -253,7 +320,7 @@ def _run_experiment(
     benchmark.addExperimentParameter("paper_grid", "INTEGER", str(int(experiment.paper_grid)))
     si = ss.getSpaceInformation()
     for name in experiment.planners:
-        benchmark.addPlanner(PLANNER_FACTORIES[name](si, experiment.resolution))
+        benchmark.addPlanner(make_planner(name, si, experiment.resolution))
     request = ot.Request(config.time_limit, config.memory_limit_mb, config.runs)
     request.displayProgress = False
     request.saveConsoleOutput = False
@@ -267,7 +334,7 @@ def _run_experiment(
         after_run=after_run,
         executed=executed if main else None,
     )
-    log = staging / f"{study.name}.{experiment.name}.log"
+    log = staging / _log_name(study, experiment)
     benchmark.saveResultsToFile(str(log))
     return log, recorder
 

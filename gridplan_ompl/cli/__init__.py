@@ -11,7 +11,7 @@ import os
 import sys
 from importlib.metadata import version
 
-from ..errors import GridplanInputError
+from ..errors import GridplanInputError, GridplanTaskError
 from . import arena, compare, export_gazebo, movingai, plan, show, simulate
 
 COMMANDS = (plan, show, movingai, simulate, compare, arena, export_gazebo)
@@ -35,7 +35,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.run(args)
-    except GridplanInputError as err:
+    except (GridplanInputError, GridplanTaskError) as err:
         print(f"gridplan {args.command}: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

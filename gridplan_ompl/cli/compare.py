@@ -6,7 +6,7 @@ import argparse
 import time
 from pathlib import Path
 
-from .options import add_world_options
+from .options import add_cluster_options, add_world_options, cluster_option
 
 QUICK = {"runs": 2, "time_limit": 1.0}
 
@@ -88,6 +88,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         action="store_true",
         help="do not draw the progress bar (drawn only when stderr is a terminal)",
     )
+    add_cluster_options(compare, "the study, one task per planner and experiment")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -96,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
     from ..benchmark import StudyConfig, run_study
 
     ou.setLogLevel(ou.LOG_ERROR)
+    cluster = cluster_option(args)
     chosen = QUICK if args.quick else {}
     config = StudyConfig(
         name=args.name,
@@ -114,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
         simulate=args.simulate,
     )
     started = time.perf_counter()
-    result = run_study(config, show_progress=not args.no_progress)
+    result = run_study(config, show_progress=not args.no_progress, cluster=cluster)
     table = result.table.read_text()
     summary = table[table.index("| case | planner") : table.index("## Differences")]
     print(summary.rstrip())

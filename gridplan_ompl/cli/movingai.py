@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import functools
 from pathlib import Path
 
-from ..queries import QueryResult, QuerySolver
-from ..robot import load_robot
-from ..world import MovingAIQuery, OccupancyWorld, load_movingai_map, load_movingai_queries
+from ..queries import solve_queries, solve_queries_on
+from ..world import load_movingai_map, load_movingai_queries
 from ..world.movingai import check_queries_fit, map_beside
-from .options import add_planner_option, describe_world
+from .options import add_cluster_options, add_planner_option, cluster_option, describe_world
 
 # Planners whose paths are optimal under the benchmark's rules (8-connected, no corner
 # cutting): a mismatch from them is a failure. GridAStar cuts corners and JumpAStar
@@ -51,31 +51,25 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         metavar="S",
         help="seconds each query may take (default: %(default)g)",
     )
-
-
-def solve_queries(
-    world: OccupancyWorld, queries: list[MovingAIQuery], planner: str, time_limit: float
-) -> list[QueryResult]:
-    """Each query solved in turn on the map's own cells with one planner."""
-    first = queries[0]
-    solver = QuerySolver(
-        world, load_robot(), planner, world.resolution, time_limit, first.start, first.goal
-    )
-    return [solver.solve(query.start, query.goal) for query in queries]
+    add_cluster_options(movingai, "the queries, in one contiguous chunk per worker")
 
 
 def run(args: argparse.Namespace) -> int:
     from ompl import util as ou
 
     ou.setLogLevel(ou.LOG_ERROR)
+    cluster = cluster_option(args)
     queries = load_movingai_queries(args.scenarios)
-    world = load_movingai_map(
-        args.map if args.map is not None else map_beside(args.scenarios, queries)
-    )
+    map_file = args.map if args.map is not None else map_beside(args.scenarios, queries)
+    world = load_movingai_map(map_file)
     check_queries_fit(queries, world)
     print(f"map         {describe_world(world)}")
     print(f"planner     {args.planner}, {len(queries)} queries from {args.scenarios}")
-    results = solve_queries(world, queries, args.planner, args.time_limit)
+    if cluster is None:
+        results = solve_queries(world, queries, args.planner, args.time_limit)
+    else:
+        load = functools.partial(load_movingai_map, map_file.resolve())
+        results = solve_queries_on(cluster, load, queries, args.planner, args.time_limit)
     mismatches = [
         (query, result)
         for query, result in zip(queries, results, strict=True)

@@ -1,5 +1,5 @@
-"""Options several commands share (the world, its scenarios, the planner) and writing a
-figure all or nothing."""
+"""Options several commands share (the world, its scenarios, the planner, a Dask cluster)
+and writing a figure all or nothing."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 from ..benchmark.planners import PLANNER_FACTORIES
 from ..checks import Point, point
+from ..cluster import Cluster
 from ..errors import GridplanInputError
 from ..staging import staged_file
 from ..world import OccupancyWorld, World, load_scenarios, load_world, own_scenarios
@@ -43,6 +44,31 @@ def add_planner_option(parser: argparse.ArgumentParser, default: str) -> None:
         metavar="NAME",
         help=f"one of {', '.join(PLANNER_FACTORIES)} (default: %(default)s)",
     )
+
+
+def add_cluster_options(parser: argparse.ArgumentParser, work: str) -> None:
+    """``--workers N`` or ``--scheduler ADDRESS``: run ``work`` on a Dask cluster."""
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help=f"run {work} on N new Dask worker processes on this machine (needs the dask "
+        "extra; default: in this process)",
+    )
+    where.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help=f"run {work} on the existing Dask cluster whose scheduler is at ADDRESS "
+        "(tcp://HOST:8786)",
+    )
+
+
+def cluster_option(args: argparse.Namespace) -> Cluster | None:
+    """The cluster ``--workers`` or ``--scheduler`` names; None: run in this process."""
+    if args.workers is None and args.scheduler is None:
+        return None
+    return Cluster(workers=args.workers, scheduler=args.scheduler)
 
 
 def load_world_option(args: argparse.Namespace) -> World:

@@ -1,0 +1,208 @@
+"""Running independent tasks on Dask: new worker processes on this machine (a LocalCluster)
+or an existing cluster, through its scheduler.
+
+Dask is an optional extra, imported only once a cluster is asked for: the default
+in-process runs never load it. A task is a module-level function and arguments that
+pickle (file paths, names, numbers: never OMPL objects); each worker imports this package
+and builds its own OMPL objects. A task that raises, or whose worker dies, ends the run
+with a one-line GridplanTaskError naming it. Leaving ``dask_client`` in any way (an error,
+Ctrl-C) cancels the tasks still to run and shuts a LocalCluster down with its processes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import signal
+import threading
+import uuid
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from ompl import util as ou
+
+from .errors import GridplanInputError, GridplanTaskError
+
+if TYPE_CHECKING:
+    from distributed import Client, Future
+
+# Seconds to wait for an existing scheduler to answer: a wrong address fails fast.
+CONNECT_TIMEOUT = 5.0
+
+
+@dataclass(frozen=True)
+class Cluster:
+    """Where tasks run: ``workers`` new worker processes on this machine, one thread each,
+    or the existing cluster whose scheduler is at ``scheduler`` (``tcp://host:8786``)."""
+
+    workers: int | None = None
+    scheduler: str | None = None
+
+    def __post_init__(self) -> None:
+        if (self.workers is None) == (self.scheduler is None):
+            raise GridplanInputError(
+                "give either a number of local workers or a scheduler's address"
+            )
+        if self.workers is not None and not (
+            isinstance(self.workers, int) and not isinstance(self.workers, bool)
+            and self.workers >= 1
+        ):  # fmt: skip
+            raise GridplanInputError(
+                f"the number of workers must be a whole number >= 1, got {self.workers!r}"
+            )
+
+
+@dataclass(frozen=True)
+class Task:
+    """``function(*args)`` on a worker; ``label`` names the task in errors."""
+
+    label: str
+    function: Callable[..., Any]
+    args: tuple = ()
+
+
+@contextlib.contextmanager
+def dask_client(cluster: Cluster) -> Iterator[Client]:
+    """A Dask client of ``cluster``: a new LocalCluster, shut down at the end of the block,
+    or the scheduler at its address (GridplanInputError when it cannot be reached)."""
+    try:
+        import distributed
+    except ImportError:
+        raise GridplanInputError(
+            "running on Dask needs the dask extra: pip install 'gridplan-ompl[dask]'"
+        ) from None
+    with contextlib.ExitStack() as stack:
+        if cluster.workers is not None:
+            local = stack.enter_context(
+                distributed.LocalCluster(
+                    n_workers=cluster.workers,
+                    # One task per process: OMPL and numba want a process of their own,
+                    # and a planner's times must not share one with another task.
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",  # this machine's own cluster listens on loopback only
+                    dashboard_address=None,
+                    # Failures are reported as one line; Dask's own log would repeat them.
+                    silence_logs=logging.CRITICAL,
+                    scheduler_kwargs={
+                        # A worker that dies fails its task at once, rather than being
+                        # retried (a task that crashes its worker would crash them all).
+                        "allowed_failures": 0,
+                        # The scheduler's HTTP routes (health, metrics) on any free port,
+                        # not on the dashboard's 8787 that another cluster may hold.
+                        "dashboard_address": "127.0.0.1:0",
+                    },
+                    preload=[__name__],  # dask_setup below, in every worker process
+                )
+            )
+            client = distributed.Client(local, set_as_default=False)
+        else:
+            client = _connect(distributed, cluster.scheduler)
+        stack.callback(client.close)
+        yield client
+
+
+def _connect(distributed: Any, address: str) -> Client:
+    try:
+        return distributed.Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+    except ValueError as err:
+        raise GridplanInputError(
+            f"bad scheduler address {address!r} ({err}); give tcp://HOST:PORT"
+        ) from None
+    except (OSError, TimeoutError) as err:
+        raise GridplanInputError(
+            f"no Dask scheduler answered at {address} within {CONNECT_TIMEOUT:g} s ({err})"
+        ) from None
+
+
+def worker_slots(client: Client) -> int:
+    """How many tasks the cluster runs at once now (its workers' threads), at least 1."""
+    return max(1, sum(client.nthreads().values()))
+
+
+def run_tasks(
+    client: Client,
+    tasks: Sequence[Task],
+    on_result: Callable[[int, Any], None] | None = None,
+) -> list[Any]:
+    """Every task's result, in the order of ``tasks``; ``on_result(index, result)`` is
+    called as each arrives. The first failure raises GridplanTaskError and cancels the rest
+    (a task already running on an existing cluster's worker runs to its end there)."""
+    from distributed import as_completed
+
+    run = uuid.uuid4().hex[:8]
+    log_level = ou.getLogLevel()  # the workers log what this process would
+    futures = [
+        client.submit(
+            _call, task.function, task.args, log_level, key=f"{task.label} ({run}:{i})", pure=False
+        )
+        for i, task in enumerate(tasks)
+    ]
+    position = {future.key: i for i, future in enumerate(futures)}
+    results: list[Any] = [None] * len(tasks)
+    try:
+        for future in as_completed(futures, loop=client.loop):
+            index = position[future.key]
+            if future.status != "finished":
+                raise GridplanTaskError(f"task {tasks[index].label!r} failed: {_why(future)}")
+            results[index] = future.result()
+            if on_result is not None:
+                on_result(index, results[index])
+    finally:
+        client.cancel(futures)
+    return results
+
+
+def _why(future: Future) -> str:
+    from distributed import KilledWorker
+
+    if future.status == "cancelled":
+        return "the cluster cancelled it (its scheduler restarted or lost it)"
+    error = future.exception()
+    if isinstance(error, KilledWorker):
+        return f"its worker {error.last_worker.address} died while running it"
+    return str(error)
+
+
+def _call(function: Callable[..., Any], args: tuple, log_level: ou.LogLevel) -> Any:
+    """A task, on its worker: its error as one line that names the worker."""
+    from distributed import get_worker
+
+    worker = get_worker()
+    _stop_profiler(worker)
+    ou.setLogLevel(log_level)
+    try:
+        return function(*args)
+    except Exception as error:
+        what = str(error) if isinstance(error, GridplanInputError) else repr(error)
+        first_line = what.strip().splitlines()[0] if what.strip() else type(error).__name__
+        raise GridplanTaskError(f"{first_line} (on worker {worker.address})") from None
+
+
+def _stop_profiler(worker: Any) -> None:
+    """Stop the worker's statistical profiler, and wait until it has stopped.
+
+    Every 10 ms it reads the running task's Python stack from the worker's event loop
+    thread (``sys._current_frames()``), and a frame read so during one of our planners'
+    solves, called back from OMPL's C++, crashes the process now and then: a segfault in
+    the next OMPL call (Python 3.11, OMPL 2.0.1; reproducible without Dask, by a thread
+    that calls ``sys._current_frames()`` in a loop).
+    """
+    stopped = threading.Event()
+
+    def stop() -> None:
+        for name in ("profile", "profile-cycle"):
+            if (callback := worker.periodic_callbacks.get(name)) is not None:
+                callback.stop()
+        stopped.set()
+
+    worker.loop.add_callback(stop)
+    stopped.wait()
+
+
+def dask_setup(worker: object) -> None:
+    """Dask's preload hook, run in each LocalCluster worker process as it starts: Ctrl-C in
+    a terminal reaches the whole process group, and only the client is to answer it (by
+    shutting the cluster down)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
