@@ -19,6 +19,7 @@ On a 2-core machine shared with other work, two workers have two cores at best.
 from __future__ import annotations
 
 import functools
+import os
 import subprocess
 import sys
 import tempfile
@@ -36,8 +37,9 @@ MAPS = Path(__file__).resolve().parent.parent / "tests" / "data" / "movingai"
 GRIDPLAN = [sys.executable, "-m", "gridplan_ompl.cli"]
 REPEATS = 3
 STUDY = ["--cases", "case2,case3", "--planners", "RRTConnect,RRTstar,PRMstar,kBITstar",
-         "--runs", "2", "--time-limit", "1", "--no-progress", "--name", "timed"]  # fmt: skip
+         "--runs", "3", "--time-limit", "2", "--no-progress", "--name", "timed"]  # fmt: skip
 ROUND_TRIPS = 200
+CONNECTIONS = 20
 
 
 def command(args: list[str]) -> None:
@@ -95,7 +97,7 @@ def movingai_in_python(cluster: Cluster) -> None:
 
 
 def study_commands() -> None:
-    print("3. gridplan compare of OMPL's four planners on case2 and case3 (2 runs of 1 s):")
+    print("3. gridplan compare of OMPL's four planners on case2 and case3 (3 runs of 2 s):")
     with tempfile.TemporaryDirectory() as out:
         args = ["compare", *STUDY, "--out", out, "--force"]
         best = best_of_interleaved(
@@ -113,6 +115,11 @@ def study_commands() -> None:
 
 def task_overhead(cluster: Cluster) -> None:
     print("4. a trivial task:")
+    started = time.perf_counter()
+    for _ in range(CONNECTIONS):
+        with dask_client(cluster):
+            pass
+    connect = (time.perf_counter() - started) / CONNECTIONS
     with dask_client(cluster) as client:
         run_tasks(client, [Task("warm-up", trivial, (0,))])
         started = time.perf_counter()
@@ -123,19 +130,25 @@ def task_overhead(cluster: Cluster) -> None:
         tasks = [Task(f"trivial {index}", trivial, (index,)) for index in range(ROUND_TRIPS)]
         assert run_tasks(client, tasks) == list(range(ROUND_TRIPS))
         at_once = (time.perf_counter() - started) / ROUND_TRIPS
+    print(f"   connecting to the running scheduler: {connect * 1e3:.1f} ms (once per command)")
     print(f"   round trip, one at a time: {one_at_a_time * 1e3:.2f} ms per task")
     print(f"   {ROUND_TRIPS} submitted at once:     {at_once * 1e3:.2f} ms per task")
 
 
+def load() -> str:
+    return ", ".join(f"{value:.1f}" for value in os.getloadavg())
+
+
 def main() -> None:
     ou.setLogLevel(ou.LOG_ERROR)
-    print(f"Best of {REPEATS} (the study: of 1), each pair taken in turn.")
+    print(f"Best of {REPEATS} (the study: of 1), each pair taken in turn; load {load()}.")
     movingai_commands()
     with dask_client(Cluster(workers=2)) as client:
         running = Cluster(scheduler=client.scheduler.address)
         movingai_in_python(running)
         task_overhead(running)
     study_commands()
+    print(f"Load average (1, 5, 15 min) at the end: {load()}")
 
 
 if __name__ == "__main__":

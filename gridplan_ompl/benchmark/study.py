@@ -136,9 +136,10 @@ def run_study(
         if cluster is None:
             logs, recorders = _run_experiments(config, study, experiments, staging, show_progress)
         else:
-            logs, recorders = _run_experiments_on(
-                cluster, config, study, experiments, staging, show_progress
-            )
+            from .distributed import run_experiments
+
+            results = run_experiments(cluster, config, experiments, show_progress)
+            logs, recorders = _saved(study, experiments, results, staging)
         database = staging / f"{study.name}.db"
         with contextlib.redirect_stdout(io.StringIO()):  # it prints a line per planner
             ot.readBenchmarkLog(str(database), [str(log) for log in logs], False)
@@ -264,19 +265,15 @@ def _run_experiments(
     return logs, recorders
 
 
-def _run_experiments_on(
-    cluster: Cluster,
-    config: StudyConfig,
+def _saved(
     study: _Study,
     experiments: list[Experiment],
+    results: list[tuple[str, RunRecorder]],
     staging: Path,
-    show_progress: bool,
 ) -> tuple[list[Path], dict[str, RunRecorder]]:
-    """``_run_experiments`` on a Dask cluster: the same logs, and recorders of the same data."""
-    from .distributed import run_experiments
-
+    """``_run_experiments``'s logs and recorders, of experiments run elsewhere (each one's
+    log text and recorder in ``results``): their logs written to ``staging``."""
     logs, recorders = [], {}
-    results = run_experiments(cluster, config, experiments, show_progress)
     for experiment, (text, recorder) in zip(experiments, results, strict=True):
         log = staging / _log_name(study, experiment)
         log.write_text(text)

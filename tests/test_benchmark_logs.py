@@ -1,0 +1,85 @@
+"""Merging the logs of one experiment's planners, each from a Benchmark of its own, into the
+log one Benchmark of them all writes: checked against OMPL's own log of that Benchmark."""
+
+from __future__ import annotations
+
+import re
+import sqlite3
+from pathlib import Path
+
+import pytest
+from ompl import tools as ot
+
+from gridplan_ompl import load_world, make_setup
+from gridplan_ompl.benchmark import run_benchmark
+from gridplan_ompl.benchmark.logs import merge_logs
+from gridplan_ompl.benchmark.planners import make_planner
+from gridplan_ompl.world import load_movingai_queries
+
+MOVINGAI = Path(__file__).parent / "data" / "movingai"
+PLANNERS = ("ModifiedAStar", "JumpAStar", "JumpPointSearch")
+NUMBER = re.compile(r"[-+]?(0x[0-9a-f]+|\d+(\.\d*)?(e[-+]?\d+)?)")
+
+
+def _log(folder: Path, planners: tuple[str, ...], experiment: str = "arena line 100") -> str:
+    """OMPL's log of a Benchmark of ``planners``, 2 runs each, on a MovingAI query."""
+    world = load_world(MOVINGAI / "arena.map")
+    query = load_movingai_queries(MOVINGAI / "arena.map.scen")[98]
+    ss = make_setup(start=query.start, goal=query.goal, world=world)
+    benchmark = ot.Benchmark(ss, experiment)
+    benchmark.addExperimentParameter("scenario", "VARCHAR(64)", "100")
+    for name in planners:
+        benchmark.addPlanner(make_planner(name, ss.getSpaceInformation(), world.resolution))
+    request = ot.Request(10.0, 1024.0, 2)
+    request.displayProgress = False
+    request.saveConsoleOutput = False
+    run_benchmark(benchmark, request)
+    path = folder / f"{'-'.join(planners)}.log"
+    benchmark.saveResultsToFile(str(path))
+    return path.read_text()
+
+
+def _shape(text: str) -> list[str]:
+    return [NUMBER.sub("#", line) for line in text.splitlines()]
+
+
+def _runs(log: Path) -> list[tuple]:
+    database = log.with_suffix(".db")
+    ot.readBenchmarkLog(str(database), [str(log)], False)
+    with sqlite3.connect(database) as db:
+        return db.execute(
+            "SELECT experiments.name, experiments.runcount, experiments.scenario, "
+            "plannerConfigs.name, plannerConfigs.settings, status, solved, expanded_nodes, "
+            "grid_cost, path_steps, solution_length FROM runs "
+            "JOIN experiments ON runs.experimentid = experiments.id "
+            "JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id ORDER BY runs.id"
+        ).fetchall()
+
+
+def test_merged_logs_are_the_log_of_one_benchmark_of_all_planners(tmp_path):
+    together = _log(tmp_path, PLANNERS)
+    merged = merge_logs([_log(tmp_path, (name,)) for name in PLANNERS])
+    # Line for line OMPL's log, all but numbers (times, seed, date, sampled figures).
+    assert _shape(merged) == _shape(together)
+    assert f"\n{len(PLANNERS)} planners\n" in merged
+    for name in PLANNERS:
+        assert f"\nPlanner {name} specs:\n" in merged
+    (tmp_path / "merged.log").write_text(merged)
+    (tmp_path / "together.log").write_text(together)
+    merged_runs = _runs(tmp_path / "merged.log")
+    assert len(merged_runs) == 2 * len(PLANNERS)
+    assert merged_runs == _runs(tmp_path / "together.log")
+
+
+def test_a_single_log_merges_into_itself(tmp_path):
+    log = _log(tmp_path, ("ModifiedAStar",))
+    assert merge_logs([log]) == log
+
+
+def test_logs_of_different_experiments_are_refused(tmp_path):
+    first = _log(tmp_path, ("ModifiedAStar",))
+    other = _log(tmp_path, ("JumpAStar",), experiment="arena elsewhere")
+    with pytest.raises(ValueError, match="not of one experiment"):
+        merge_logs([first, other])
+    with pytest.raises(ValueError, match="expected 'Running on '"):
+        merge_logs([first.replace("Running on", "Runing on")])
