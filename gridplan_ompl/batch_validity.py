@@ -11,7 +11,7 @@ split into chunks so that a caller can stop between them.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Protocol, runtime_checkable
+from typing import Protocol, overload, runtime_checkable
 
 import numpy as np
 from ompl import base as ob
@@ -53,6 +53,12 @@ def _never() -> bool:
     return False
 
 
+@overload
+def states_valid(si: ob.SpaceInformation, points: np.ndarray) -> np.ndarray: ...
+@overload
+def states_valid(
+    si: ob.SpaceInformation, points: np.ndarray, should_stop: Callable[[], bool]
+) -> np.ndarray | None: ...
 def states_valid(
     si: ob.SpaceInformation, points: np.ndarray, should_stop: Callable[[], bool] = _never
 ) -> np.ndarray | None:
@@ -101,6 +107,15 @@ def free_radii(
     return radii
 
 
+@overload
+def motions_valid(si: ob.SpaceInformation, starts: np.ndarray, ends: np.ndarray) -> np.ndarray: ...
+@overload
+def motions_valid(
+    si: ob.SpaceInformation,
+    starts: np.ndarray,
+    ends: np.ndarray,
+    should_stop: Callable[[], bool],
+) -> np.ndarray | None: ...
 def motions_valid(
     si: ob.SpaceInformation,
     starts: np.ndarray,
@@ -114,13 +129,9 @@ def motions_valid(
     checker = si.getStateValidityChecker()
     valid = np.empty(len(starts), dtype=bool)
     if isinstance(checker, BatchMotionChecker):
-        # OMPL's segment count depends on the length only: one count per distinct length
-        # (to a nanometre, so that rounding noise does not split equal grid moves).
-        lengths = np.round(np.linalg.norm(ends - starts, axis=1), 9)
-        lengths, group = np.unique(lengths, return_inverse=True)
-        for k in range(len(lengths)):
-            members = np.flatnonzero(group == k)
-            segments = _segment_count(si, starts[members[0]], ends[members[0]])
+        counts = _segment_counts(si, starts, ends)
+        for segments in np.unique(counts).tolist():
+            members = np.flatnonzero(counts == segments)
             for first in range(0, len(members), POINTS_PER_CHUNK):
                 if should_stop():
                     return None
@@ -138,15 +149,20 @@ def motions_valid(
     return valid
 
 
-def _segment_count(si: ob.SpaceInformation, start: np.ndarray, end: np.ndarray) -> int:
-    """How many segments OMPL's discrete motion validator splits this motion into."""
-    a, b = si.allocState(), si.allocState()
-    a[0], a[1], b[0], b[1] = (float(v) for v in (*start, *end))
-    return int(si.getStateSpace().validSegmentCount(a, b))
+def _segment_counts(si: ob.SpaceInformation, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """How many segments OMPL's discrete motion validator splits each motion into, computed
+    as OMPL does (``StateSpace::validSegmentCount`` over ``RealVectorStateSpace::distance``,
+    the same floating-point steps): a 5 cm grid move may be 5 or 6 segments depending on
+    the last bits of its cell centres."""
+    space = si.getStateSpace()
+    diff = starts - ends
+    distance = np.sqrt(diff[:, 0] * diff[:, 0] + diff[:, 1] * diff[:, 1])
+    segments = np.ceil(distance / space.getLongestValidSegmentLength()).astype(np.int64)
+    return space.getValidSegmentCountFactor() * segments
 
 
 def _answer(answer: object, count: int, method: str, kind: type = bool) -> np.ndarray:
-    values = np.asarray(answer, dtype=kind)
+    values: np.ndarray = np.asarray(answer, dtype=kind)
     if values.shape != (count,):
         raise GridplanInputError(
             f"the validity checker's {method} returned shape {values.shape} for {count} "

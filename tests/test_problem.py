@@ -6,10 +6,11 @@ import subprocess
 import sys
 import textwrap
 
+import numpy as np
 import pytest
 from ompl import geometric as og
 
-from gridplan_ompl import GridplanInputError, make_setup
+from gridplan_ompl import GridplanInputError, batch_validity, make_setup
 from gridplan_ompl.collision import FclValidityChecker
 
 
@@ -91,3 +92,22 @@ def test_a_script_using_the_package_exits_without_nanobind_leak_noise():
     assert run.returncode == 0, run.stderr
     assert run.stdout.count("planned True") == 3
     assert "leaked" not in run.stderr + run.stdout
+
+
+def test_motion_checks_are_exact_straight_after_make_setup():
+    """make_setup sets its space up: si.checkMotion splits motions as a solve would, and
+    the batch motion query counts OMPL's segments exactly as OMPL does."""
+    ss = make_setup(scenario="case2")
+    si = ss.getSpaceInformation()
+    a, b = si.allocState(), si.allocState()
+    a[0], a[1], b[0], b[1] = 8.5, 3.0, 9.6, 3.0  # through the interior wall
+    assert si.isValid(a) and si.isValid(b) and not si.checkMotion(a, b)
+    rng = np.random.default_rng(3)
+    starts = rng.uniform(0.2, 9.0, size=(3000, 2))
+    ends = starts + rng.normal(0.0, 0.05, size=(3000, 2)) * rng.choice([1, 10], (3000, 1))
+    ours = batch_validity._segment_counts(si, starts, ends)
+    theirs = []
+    for (x0, y0), (x1, y1) in zip(starts.tolist(), ends.tolist(), strict=True):
+        a[0], a[1], b[0], b[1] = x0, y0, x1, y1
+        theirs.append(si.getStateSpace().validSegmentCount(a, b))
+    assert ours.tolist() == theirs

@@ -26,8 +26,9 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from .. import compilation
+from ..batch_validity import motions_valid
 from ..errors import GridplanInputError
-from ..grid import GridSpec, GridValidity
+from ..grid import GridSpec, GridValidity, compute_grid_validity
 from ..grid.directions import MOVE_COSTS, node_offsets
 from . import search
 from .shared import OwnGrids, SharedGrid, shared_grid
@@ -86,7 +87,7 @@ class GridPlanner(ob.Planner):
 
     paper_heuristic: ClassVar[str] = "euclidean"
     # A compiled rule of signature search.EXPANSION_RULE; each subclass sets its own.
-    expansion_rule: ClassVar[Any]
+    expansion_rule: Any
 
     def __init__(
         self,
@@ -110,7 +111,6 @@ class GridPlanner(ob.Planner):
         self.stats = SearchStats()
         self.last_path: np.ndarray | None = None  # (K, 2) waypoints of the last solution
         self._graph: SearchGraph | None = None
-        self._grid: SharedGrid | None = None
         self._own_grids = OwnGrids()
         self._expanded_nodes: np.ndarray | None = None
 
@@ -133,6 +133,11 @@ class GridPlanner(ob.Planner):
         return search.trace_path(state.parent, goal)
 
     # OMPL protocol --------------------------------------------------------------------
+
+    def setup(self) -> None:
+        super().setup()
+        self._warm_up()
+        compilation.report(ou.OMPL_INFORM)
 
     def clear(self) -> None:
         super().clear()
@@ -162,6 +167,35 @@ class GridPlanner(ob.Planner):
 
     # The solve, step by step ----------------------------------------------------------
 
+    def _warm_up(self) -> None:
+        """Run each compiled kernel a solve runs once, on at most 2 x 2 cells mid-grid.
+
+        OMPL calls ``setup`` before a solve's time limit starts (SimpleSetup before each
+        solve, a Benchmark once per planner): the first solve of a process would otherwise
+        spend that limit compiling the kernels, or loading them from numba's cache.
+        """
+        si = self.getSpaceInformation()
+        whole = GridSpec.from_space(si.getStateSpace(), self.resolution)
+        cells = np.minimum(whole.shape, 2)
+        low = whole.low + (np.array(whole.shape) - cells) // 2 * self.resolution
+        spec = GridSpec.from_bounds(low, low + cells * self.resolution, self.resolution)
+        validity = compute_grid_validity(si, spec, lambda: False)
+        if validity is None:
+            return
+        # A motion checked state by state too, whether or not the cells' radii certify it.
+        centres = spec.cell_centres().reshape(-1, 2)
+        motions_valid(si, centres[:1], centres[-1:])
+        accepted, move_ok = self.allowed_moves(validity)
+        graph = SearchGraph(validity, accepted, np.ascontiguousarray(move_ok.reshape(8, -1)))
+        ny, last = spec.shape[1], spec.cell_count - 1
+        state = search.SearchState(spec.cell_count)
+        search.search_kernel(
+            self.expansion_rule, graph.move_ok, self.query_marks(graph, 0, last),
+            node_offsets(ny), MOVE_COSTS, 0, last, ny, self._heuristic_kind, 4, state.arrays,
+        )  # fmt: skip
+        # The start is its own parent: a path of one node, whatever the search found.
+        self.solution_nodes(graph, state, 0)
+
     def _solve(self, ptc: ob.PlannerTerminationCondition) -> int:
         self.stats = SearchStats()
         self.last_path = None
@@ -169,12 +203,13 @@ class GridPlanner(ob.Planner):
         try:
             start, goal = self._query()
             started = time.perf_counter()
-            graph = self._graph_for(ptc)
+            grid = self._shared_grid(ptc)
+            graph = self._graph_on(grid)
             self.stats.validity_time = time.perf_counter() - started
             started = time.perf_counter()
             try:
                 start_node, goal_node = self._end_nodes(graph, start, goal)
-                nodes = self._search(graph, start_node, goal_node, ptc)
+                nodes = self._search(grid, graph, start_node, goal_node, ptc)
             finally:
                 self.stats.search_time = time.perf_counter() - started
         except _Stop as stop:
@@ -208,13 +243,17 @@ class GridPlanner(ob.Planner):
             raise _Stop(ob.PlannerStatus.INVALID_GOAL, "the goal is invalid or out of bounds")
         return start, goal_state
 
-    def _graph_for(self, ptc: ob.PlannerTerminationCondition) -> SearchGraph:
-        """This planner's graph over the shared validity grid of the current space and
-        checker, built on first use and whenever that grid changes."""
+    def _shared_grid(self, ptc: ob.PlannerTerminationCondition) -> SharedGrid:
+        """The validity grid of the current space and checker that every planner
+        instance on them shares, built by the first that needs it."""
         grid = shared_grid(self.getSpaceInformation(), self.resolution, ptc, self._own_grids)
         if grid is None:
             raise _Stop(ob.PlannerStatus.TIMEOUT)
-        self._grid = grid
+        return grid
+
+    def _graph_on(self, grid: SharedGrid) -> SearchGraph:
+        """This planner's graph over ``grid``, built on first use and whenever the grid
+        changes."""
         if self._graph is None or self._graph.validity is not grid.validity:
             accepted, move_ok = self.allowed_moves(grid.validity)
             self._graph = SearchGraph(
@@ -263,13 +302,18 @@ class GridPlanner(ob.Planner):
         return None
 
     def _search(
-        self, graph: SearchGraph, start: int, goal: int, ptc: ob.PlannerTerminationCondition
+        self,
+        grid: SharedGrid,
+        graph: SearchGraph,
+        start: int,
+        goal: int,
+        ptc: ob.PlannerTerminationCondition,
     ) -> np.ndarray:
         """The nodes of the path from ``start`` to ``goal``, polling ``ptc`` as it goes."""
         ny = graph.spec.shape[1]
         marks = self.query_marks(graph, start, goal)
         offsets = node_offsets(ny)
-        state = self._grid.borrow_search()
+        state = grid.borrow_search()
         try:
             outcome = search.RUNNING
             while outcome == search.RUNNING and not ptc():
@@ -282,7 +326,7 @@ class GridPlanner(ob.Planner):
             if outcome == search.FOUND:
                 return self.solution_nodes(graph, state, goal)
         finally:
-            self._grid.return_search(state)
+            grid.return_search(state)
         if outcome == search.RUNNING:
             raise _Stop(ob.PlannerStatus.TIMEOUT)
         raise _Stop(
