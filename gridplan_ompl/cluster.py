@@ -73,7 +73,9 @@ def dask_client(cluster: Cluster) -> Iterator[Client]:
             "running on Dask needs the dask extra: pip install 'gridplan-ompl[dask]'"
         ) from None
     with contextlib.ExitStack() as stack:
-        if cluster.workers is not None:
+        if cluster.scheduler is not None:
+            client = _connect(distributed, cluster.scheduler)
+        else:
             local = stack.enter_context(
                 distributed.LocalCluster(
                     n_workers=cluster.workers,
@@ -97,8 +99,6 @@ def dask_client(cluster: Cluster) -> Iterator[Client]:
                 )
             )
             client = distributed.Client(local, set_as_default=False)
-        else:
-            client = _connect(distributed, cluster.scheduler)
         stack.callback(client.close)
         yield client
 
