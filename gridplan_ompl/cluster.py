@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import os
 import signal
+import sys
 import threading
 import uuid
 from collections.abc import Callable, Iterator, Sequence
@@ -95,7 +97,7 @@ def dask_client(cluster: Cluster) -> Iterator[Client]:
                         # not on the dashboard's 8787 that another cluster may hold.
                         "dashboard_address": "127.0.0.1:0",
                     },
-                    preload=[__name__],  # dask_setup below, in every worker process
+                    preload=[__name__],  # dask_setup and dask_teardown below
                 )
             )
             client = distributed.Client(local, set_as_default=False)
@@ -206,3 +208,11 @@ def dask_setup(worker: object) -> None:
     a terminal reaches the whole process group, and only the client is to answer it (by
     shutting the cluster down)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def dask_teardown(worker: object) -> None:
+    """Dask's preload hook as a LocalCluster worker closes: its exit would print nanobind's
+    page of OMPL objects still alive on the user's terminal (og.BITstar keeps its
+    SpaceInformation, an upstream cycle), which the in-process run avoids by skipping its
+    own shutdown (see cli/__init__.py). Everything is reported by then."""
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stderr.fileno())

@@ -206,10 +206,18 @@ def test_a_cluster_run_leaves_no_process_of_its_own(scheduler):
 
 def test_movingai_with_workers_prints_the_in_process_report_and_leaves_no_process():
     scen = str(MOVINGAI / "arena.map.scen")
-    command = [sys.executable, "-m", "gridplan_ompl.cli", "movingai", scen]
-    local = subprocess.run(command, capture_output=True, text=True, timeout=120, check=False)
+    # In-process, as the command runs it; then the Dask modules it imported (none).
+    in_process = (
+        "import sys; from gridplan_ompl.cli import main; "
+        f"status = main(['movingai', {scen!r}]); "
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in ('dask', 'distributed'))); "
+        "sys.exit(status)"
+    )
+    local = subprocess.run(
+        [sys.executable, "-c", in_process], capture_output=True, text=True, timeout=120
+    )
     remote = subprocess.Popen(
-        [*command, "--workers", "2"],
+        [sys.executable, "-m", "gridplan_ompl.cli", "movingai", scen, "--workers", "2"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -218,13 +226,35 @@ def test_movingai_with_workers_prints_the_in_process_report_and_leaves_no_proces
     out, err = remote.communicate(timeout=120)
     assert (local.returncode, remote.returncode) == (0, 0), err
     assert err == local.stderr == ""
+    *local_report, dask_modules = local.stdout.splitlines()
+    assert dask_modules == "[]"
 
-    def report(text: str) -> list[str]:
-        return [line for line in text.splitlines() if not line.startswith("time ")]
+    def report(lines: list[str]) -> list[str]:
+        return [line for line in lines if not line.startswith("time ")]
 
-    assert report(out) == report(local.stdout)
+    assert report(out.splitlines()) == report(local_report)
     assert "160 of 160 lengths match" in out
     assert _processes_left(remote.pid) == []
+
+
+def test_compare_with_workers_writes_the_study_and_nothing_on_stderr(tmp_path):
+    # kBITstar keeps its SpaceInformation alive: a worker's exit would print nanobind's
+    # page of leaked objects.
+    run = subprocess.Popen(
+        [sys.executable, "-m", "gridplan_ompl.cli", "compare", "--cases", "case3",
+         "--planners", "kBITstar,JumpAStar", "--runs", "1", "--time-limit", "1",
+         "--out", str(tmp_path), "--name", "small", "--workers", "2"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )  # fmt: skip
+    out, err = run.communicate(timeout=300)
+    assert (run.returncode, err) == (0, "")
+    assert f"Study written to {tmp_path / 'small'}" in out
+    logs = sorted(p.name for p in (tmp_path / "small").glob("*.log"))
+    assert logs == ["small.case3-paper-grid.log", "small.case3.log"]
+    assert _processes_left(run.pid) == []
 
 
 def test_ctrl_c_cancels_the_tasks_and_shuts_the_local_cluster_down(tmp_path):
@@ -233,7 +263,7 @@ def test_ctrl_c_cancels_the_tasks_and_shuts_the_local_cluster_down(tmp_path):
         ["compare", "--cases", "case3", "--planners", "RRTstar,RRTConnect", "--runs", "3",
          "--time-limit", "5", "--out", str(out), "--workers", "2"],
         interrupt_after="2 tasks on 2 workers",
-        delay=4.0,  # the workers have loaded the lab: RRTstar is planning
+        delay=3.0,  # the workers load the lab, then RRTstar plans for 15 s
     )  # fmt: skip
     assert run.returncode == 130, run.output
     shown = [line for line in run.lines() if line.strip()]
@@ -285,16 +315,11 @@ def test_workers_and_scheduler_are_mutually_exclusive(capsys):
         Cluster(workers=2, scheduler="tcp://127.0.0.1:8786")
 
 
-def test_the_package_and_its_default_runs_never_import_dask():
+def test_the_package_does_not_import_dask():
     code = (
-        "import sys; import gridplan_ompl, gridplan_ompl.cluster; "
-        "from gridplan_ompl.cli import main; "
-        f"status = main(['movingai', {str(MOVINGAI / 'den312d.map.scen')!r}]); "
-        "assert status == 0, status; "
+        "import sys, gridplan_ompl, gridplan_ompl.cluster, gridplan_ompl.cli; "
+        "gridplan_ompl.cli.build_parser(); "
         "print(sorted(m for m in sys.modules if m.split('.')[0] in ('dask', 'distributed')))"
     )
-    run = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False
-    )
-    assert run.returncode == 0, run.stderr
-    assert run.stdout.splitlines()[-1] == "[]"
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert run.stdout == "[]\n", run.stderr
