@@ -3,7 +3,8 @@
 The compiled kernels (``cache=True``) are kept on disk by numba: beside the package's
 sources, in the user's cache folder where the install is read-only, or in
 ``NUMBA_CACHE_DIR`` when that is set. Only a process that finds no cached copy compiles,
-which takes seconds; ``report`` says so once in OMPL's log.
+which takes seconds; ``report`` says so once in OMPL's log, however many planners of the
+process compile kernels of their own afterwards.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ class _CompileTimer(event.Listener):
         self.depth = 0
         self.started = 0.0
         self.seconds = 0.0
+        self.reported = False
 
     def on_start(self, event: event.Event) -> None:
         if self.depth == 0:
@@ -50,10 +52,10 @@ def cached_cfunc(signature: Any, function: Callable) -> Any:
 
 
 def report(log: Callable[[str], None]) -> None:
-    """Log the compile time since the last report, if there was any."""
-    if _timer.seconds > 0:
+    """Log the compile time so far, the first time there is any."""
+    if _timer.seconds > 0 and not _timer.reported:
         log(
             f"gridplan_ompl: compiled its numba kernels in {_timer.seconds:.1f} s (no cached "
             "copy found); numba keeps them on disk, so later processes load them at once"
         )
-        _timer.seconds = 0.0
+        _timer.reported = True

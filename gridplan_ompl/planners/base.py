@@ -2,7 +2,7 @@
 
 A subclass says only what its algorithm changes: which moves it allows between grid
 cells (``allowed_moves``, its move rule), which nodes an expansion offers
-(``expansion_rule``, a compiled rule run by ``search.search_kernel``), any per-query
+(``expansion_rule``: the search loop's own single steps or a compiled rule it runs), any per-query
 marks that rule reads (``query_marks``) and the heuristic the paper gives it. Everything
 else lives here: snapping the start and goal to cells, the search graph (the planner's
 move rule over the validity grid that every planner on the same checker, space and
@@ -86,7 +86,8 @@ class GridPlanner(ob.Planner):
     """Base of the grid planners; see the subclasses for each algorithm."""
 
     paper_heuristic: ClassVar[str] = "euclidean"
-    # A compiled rule of signature search.EXPANSION_RULE; each subclass sets its own.
+    # search.SINGLE_STEPS or a compiled rule of signature search.EXPANSION_RULE; each
+    # subclass sets its own.
     expansion_rule: Any
 
     def __init__(

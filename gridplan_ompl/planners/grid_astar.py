@@ -10,21 +10,6 @@ from . import search
 from .base import GridPlanner
 
 
-@search.expansion_rule
-def single_steps(
-    current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
-):
-    """A* successors: every neighbour one allowed move away, reached from ``current``."""
-    count = 0
-    for d in range(8):
-        if move_ok[d, current]:
-            out_node[count] = current + offsets[d]
-            out_via[count] = current
-            out_cost[count] = costs[d]
-            count += 1
-    return count
-
-
 class GridAStar(GridPlanner):
     """Traditional A* (paper Sec. II-A, Algorithm 1; Sec. III-C-1).
 
@@ -41,7 +26,7 @@ class GridAStar(GridPlanner):
     """
 
     paper_heuristic = "half_manhattan"
-    expansion_rule = single_steps
+    expansion_rule = search.SINGLE_STEPS  # every allowed single move
 
     def __init__(
         self, si: ob.SpaceInformation, resolution: float = 0.05, heuristic: str = "octile"

@@ -8,8 +8,8 @@ from ompl import base as ob
 from ..checks import non_negative_number
 from ..grid import GridValidity
 from ..grid.moves import footprint_accepted, forbid_corner_cutting, moves_between
+from . import search
 from .base import GridPlanner
-from .grid_astar import single_steps
 
 
 class ModifiedAStar(GridPlanner):
@@ -35,7 +35,7 @@ class ModifiedAStar(GridPlanner):
 
     paper_heuristic = "euclidean"
     # The successors are GridAStar's single steps: only the move rule differs.
-    expansion_rule = single_steps
+    expansion_rule = search.SINGLE_STEPS
 
     def __init__(
         self,

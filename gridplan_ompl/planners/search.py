@@ -4,16 +4,21 @@ The search runs on a flattened grid (cell ``(i, j)`` is node ``i * ny + j``) wit
 indexed binary heap ordered by least f, then least h, then most recently generated. It
 owns the open list, the closed set, g-values, parents and the expansion budget; what a
 planner changes is its *expansion rule*: given the node being expanded, which nodes it
-offers, through which parent and at what cost. Each planner defines its rule in its own
-file as a numba ``cfunc`` of signature ``EXPANSION_RULE``, and the loop calls it through
-a function pointer once per expansion (a few nanoseconds), which keeps one compiled and
-cached loop for all planners.
+offers, through which parent and at what cost. The loop's own rule, ``SINGLE_STEPS``, is
+A*'s: every allowed single move. A planner with another rule defines it in its own file
+as a numba ``cfunc`` of signature ``EXPANSION_RULE``, and the loop calls it through a
+function pointer once per expansion, which keeps one compiled and cached loop for all
+rules (the call costs about 20 ns, a sixth of an A* expansion: hence the built-in rule).
 
 The search is resumable: each call expands at most ``budget`` nodes and keeps everything
 in ``SearchState``'s arrays, so the Python side can poll OMPL's termination condition
 between calls. The arrays are reused from one search to the next: after
 ``SearchState.reset``, the kernel's first call restores only the entries the last search
 wrote (those of the nodes it generated, which it lists), not the whole grid.
+
+The heap helpers are module functions inlined into the loop (``inline="always"``), not
+closures: numba 0.68's closure inlining drops stores into arrays unpacked from a tuple
+argument when nothing reads them afterwards.
 """
 
 from __future__ import annotations
@@ -71,6 +76,11 @@ EXPANSION_RULE = types.int64(
 )
 
 
+# The expansion rule built into the loop: every allowed single move from the expanded
+# node, at its cost (A*'s successors).
+SINGLE_STEPS = None
+
+
 def expansion_rule(function):
     """Compile ``function`` as an expansion rule (a cached numba cfunc)."""
     return cached_cfunc(EXPANSION_RULE, function)
@@ -124,119 +134,94 @@ class SearchState:
         self.counters[HEAP_SIZE] = self.counters[GENERATIONS] = self.counters[EXPANDED] = 0
 
 
+@numba.njit(inline="always")
+def _heuristic(node, ny, goal_i, goal_j, kind):
+    di = abs(node // ny - goal_i)
+    dj = abs(node % ny - goal_j)
+    if kind == OCTILE:
+        return max(di, dj) - min(di, dj) + math.sqrt(2.0) * min(di, dj)
+    if kind == EUCLIDEAN:
+        return math.sqrt(di * di + dj * dj)
+    return (di + dj) / 2.0
+
+
+@numba.njit(inline="always")
+def _before(f, h, seq, key, slot):
+    """Does key (f, h, seq) come before the key in heap ``slot``? f values within _F_TIE
+    are equal (they are finite). Bitwise, not short-circuit: no branch to mispredict."""
+    difference = f - key[slot, _F]
+    other_h = key[slot, _H]
+    later = (h < other_h) | ((h == other_h) & (seq < key[slot, _SEQ]))
+    return (difference < -_F_TIE) | ((difference <= _F_TIE) & later)
+
+
+@numba.njit(inline="always")
+def _put(heap_node, position, key, slot, node, f, h, seq):
+    heap_node[slot] = node
+    position[node] = slot
+    key[slot, _F], key[slot, _H], key[slot, _SEQ] = f, h, seq
+
+
+@numba.njit(inline="always")
+def _move(heap_node, position, key, slot, source):
+    """Copy the node in heap slot ``source`` into ``slot``."""
+    _put(
+        heap_node, position, key, slot, heap_node[source],
+        key[source, _F], key[source, _H], key[source, _SEQ],
+    )  # fmt: skip
+
+
+@numba.njit(inline="always")
+def _sift_up(heap_node, position, key, slot, node, f, h, seq):
+    """Put ``node`` with key (f, h, seq) at ``slot`` or above it (hole sifting: one write
+    per level)."""
+    while slot > 0:
+        up = (slot - 1) // 2
+        if not _before(f, h, seq, key, up):
+            break
+        _move(heap_node, position, key, slot, up)
+        slot = up
+    _put(heap_node, position, key, slot, node, f, h, seq)
+
+
+@numba.njit(inline="always")
+def _sift_down(heap_node, position, key, size):
+    """Put the node in heap slot ``size`` (just past the heap's end) at the root or below."""
+    node = heap_node[size]
+    f, h, seq = key[size, _F], key[size, _H], key[size, _SEQ]
+    slot = 0
+    while True:
+        child = 2 * slot + 1
+        if child >= size:
+            break
+        right = child + 1
+        if right < size:
+            child += _before(key[right, _F], key[right, _H], key[right, _SEQ], key, child)
+        if _before(f, h, seq, key, child):
+            break
+        _move(heap_node, position, key, slot, child)
+        slot = child
+    _put(heap_node, position, key, slot, node, f, h, seq)
+
+
 @numba.njit(cache=True)
 def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, budget, state):
-    """Expand up to ``budget`` nodes with expansion rule ``rule``; return RUNNING, FOUND or
-    EXHAUSTED.
+    """Expand up to ``budget`` nodes with expansion rule ``rule`` (SINGLE_STEPS or a
+    compiled rule); return RUNNING, FOUND or EXHAUSTED.
 
     ``kind`` is the heuristic (OCTILE, EUCLIDEAN or HALF_MANHATTAN, in cells to the goal);
-    ``state`` is ``SearchState.arrays``. The heap helpers are closures so that numba
-    inlines them: as separate functions taking the arrays they cost five times the search.
+    ``state`` is ``SearchState.arrays``. The counters live in locals while the loop runs,
+    so that stores into the arrays do not make the compiler reload them.
     """
     g, parent, closed, position, heap_node, key, generated_nodes, expanded_order, counters = state
     goal_i, goal_j = goal // ny, goal % ny
     out_node = np.empty(MAX_OFFERS, dtype=np.int64)
     out_via = np.empty(MAX_OFFERS, dtype=np.int64)
     out_cost = np.empty(MAX_OFFERS)
-
-    def heuristic(node):
-        di = abs(node // ny - goal_i)
-        dj = abs(node % ny - goal_j)
-        if kind == OCTILE:
-            return max(di, dj) - min(di, dj) + math.sqrt(2.0) * min(di, dj)
-        if kind == EUCLIDEAN:
-            return math.sqrt(di * di + dj * dj)
-        return (di + dj) / 2.0
-
-    def before(f, h, seq, b):
-        """Does key (f, h, seq) come before the key in heap slot ``b``?"""
-        difference = f - key[b, _F]
-        if difference < -_F_TIE:
-            return True
-        if difference > _F_TIE:
-            return False
-        if h != key[b, _H]:
-            return h < key[b, _H]
-        return seq < key[b, _SEQ]
-
-    def child_before(a, b):
-        return before(key[a, _F], key[a, _H], key[a, _SEQ], b)
-
-    def put(slot, node, f, h, seq):
-        heap_node[slot] = node
-        position[node] = slot
-        key[slot, _F], key[slot, _H], key[slot, _SEQ] = f, h, seq
-
-    def place(slot, source):
-        """Copy the node in heap slot ``source`` into ``slot``."""
-        put(slot, heap_node[source], key[source, _F], key[source, _H], key[source, _SEQ])
-
-    def sift_up(slot):
-        """Move the node in ``slot`` up to its place (hole sifting: one write per level)."""
-        node = heap_node[slot]
-        f, h, seq = key[slot, _F], key[slot, _H], key[slot, _SEQ]
-        while slot > 0:
-            up = (slot - 1) // 2
-            if not before(f, h, seq, up):
-                break
-            place(slot, up)
-            slot = up
-        put(slot, node, f, h, seq)
-
-    def sift_down(slot):
-        node = heap_node[slot]
-        f, h, seq = key[slot, _F], key[slot, _H], key[slot, _SEQ]
-        size = counters[HEAP_SIZE]
-        while True:
-            child = 2 * slot + 1
-            if child >= size:
-                break
-            if child + 1 < size and child_before(child + 1, child):
-                child += 1
-            if before(f, h, seq, child):
-                break
-            place(slot, child)
-            slot = child
-        put(slot, node, f, h, seq)
-
-    def offer(node, via, cost):
-        """Push ``node`` or lower its g, reached from ``via`` at extra ``cost``."""
-        candidate = g[via] + cost
-        if closed[node] or candidate >= g[node] - _F_TIE:
-            return
-        g[node] = candidate
-        parent[node] = via
-        slot = position[node]
-        if slot < 0:
-            slot = counters[HEAP_SIZE]
-            counters[HEAP_SIZE] += 1
-            generated_nodes[counters[GENERATED]] = node
-            counters[GENERATED] += 1
-            heap_node[slot] = node
-            position[node] = slot
-            h = heuristic(node)
-        else:  # a lower g for a node in the heap: its h is there already
-            h = key[slot, _H]
-        key[slot, _F] = candidate + h
-        key[slot, _H] = h
-        key[slot, _SEQ] = -counters[GENERATIONS]
-        counters[GENERATIONS] += 1
-        sift_up(slot)
-
-    def pop():
-        top = heap_node[0]
-        counters[HEAP_SIZE] -= 1
-        position[top] = -1
-        if counters[HEAP_SIZE] > 0:
-            place(0, counters[HEAP_SIZE])
-            sift_down(0)
-        closed[top] = True
-        expanded_order[counters[EXPANDED]] = top
-        counters[EXPANDED] += 1
-        return top
-
-    if counters[GENERATIONS] == 0:
-        for k in range(counters[GENERATED]):
+    size, generations = counters[HEAP_SIZE], counters[GENERATIONS]
+    expanded, generated = counters[EXPANDED], counters[GENERATED]
+    if generations == 0:
+        for k in range(generated):
             node = generated_nodes[k]
             g[node] = np.inf
             parent[node] = -1
@@ -244,25 +229,60 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
             position[node] = -1
         g[start] = 0.0
         parent[start] = start
-        heap_node[0] = start
-        position[start] = 0
         generated_nodes[0] = start
-        key[0, _F] = key[0, _H] = heuristic(start)
-        key[0, _SEQ] = 0.0
-        counters[HEAP_SIZE] = counters[GENERATIONS] = counters[GENERATED] = 1
+        h = _heuristic(start, ny, goal_i, goal_j, kind)
+        _put(heap_node, position, key, 0, start, h, h, 0.0)
+        size = generations = generated = 1
+    outcome = RUNNING
     for _ in range(budget):
-        if counters[HEAP_SIZE] == 0:
-            return EXHAUSTED
-        current = pop()
+        if size == 0:
+            outcome = EXHAUSTED
+            break
+        current = heap_node[0]
+        size -= 1
+        position[current] = -1
+        if size > 0:
+            _sift_down(heap_node, position, key, size)
+        closed[current] = True
+        expanded_order[expanded] = current
+        expanded += 1
         if current == goal:
-            return FOUND
-        count = rule(
-            current, goal, ny, g, parent, move_ok, marks, offsets, costs,
-            out_node, out_via, out_cost,
-        )  # fmt: skip
+            outcome = FOUND
+            break
+        if rule is None:
+            count = 0
+            for d in range(8):
+                if move_ok[d, current]:
+                    out_node[count] = current + offsets[d]
+                    out_via[count] = current
+                    out_cost[count] = costs[d]
+                    count += 1
+        else:
+            count = rule(
+                current, goal, ny, g, parent, move_ok, marks, offsets, costs,
+                out_node, out_via, out_cost,
+            )  # fmt: skip
         for k in range(count):
-            offer(out_node[k], out_via[k], out_cost[k])
-    return RUNNING
+            node, via = out_node[k], out_via[k]
+            candidate = g[via] + out_cost[k]
+            if closed[node] or candidate >= g[node] - _F_TIE:
+                continue
+            g[node] = candidate
+            parent[node] = via
+            slot = position[node]
+            if slot < 0:
+                slot = size
+                size += 1
+                generated_nodes[generated] = node
+                generated += 1
+                h = _heuristic(node, ny, goal_i, goal_j, kind)
+            else:  # a lower g for a node in the heap: its h is there already
+                h = key[slot, _H]
+            _sift_up(heap_node, position, key, slot, node, candidate + h, h, float(-generations))
+            generations += 1
+    counters[HEAP_SIZE], counters[GENERATIONS] = size, generations
+    counters[EXPANDED], counters[GENERATED] = expanded, generated
+    return outcome
 
 
 @numba.njit(cache=True)
