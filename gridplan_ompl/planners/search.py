@@ -53,6 +53,11 @@ _F_TIE = 1e-9  # f values closer than this are equal: they are sums of 1, sqrt(2
 # Columns of SearchState.heap_key.
 _F, _H, _SEQ = 0, 1, 2
 
+# The loop indexes its arrays through _u (as unsigned): numba wraps negative signed indices
+# around, a compare and a select per access that cost a fifth of the search; its indices
+# are never negative.
+_u = np.uint64
+
 # rule(current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost)
 # writes up to MAX_OFFERS offers and returns how many: node ``out_node[k]`` reached from
 # ``out_via[k]`` (an expanded node, usually ``current``) at cost ``out_cost[k]`` in cells.
@@ -149,25 +154,25 @@ def _heuristic(node, ny, goal_i, goal_j, kind):
 def _before(f, h, seq, key, slot):
     """Does key (f, h, seq) come before the key in heap ``slot``? f values within _F_TIE
     are equal (they are finite). Bitwise, not short-circuit: no branch to mispredict."""
-    difference = f - key[slot, _F]
-    other_h = key[slot, _H]
-    later = (h < other_h) | ((h == other_h) & (seq < key[slot, _SEQ]))
+    difference = f - key[_u(slot), _F]
+    other_h = key[_u(slot), _H]
+    later = (h < other_h) | ((h == other_h) & (seq < key[_u(slot), _SEQ]))
     return (difference < -_F_TIE) | ((difference <= _F_TIE) & later)
 
 
 @numba.njit(inline="always")
 def _put(heap_node, position, key, slot, node, f, h, seq):
-    heap_node[slot] = node
-    position[node] = slot
-    key[slot, _F], key[slot, _H], key[slot, _SEQ] = f, h, seq
+    heap_node[_u(slot)] = node
+    position[_u(node)] = slot
+    key[_u(slot), _F], key[_u(slot), _H], key[_u(slot), _SEQ] = f, h, seq
 
 
 @numba.njit(inline="always")
 def _move(heap_node, position, key, slot, source):
     """Copy the node in heap slot ``source`` into ``slot``."""
     _put(
-        heap_node, position, key, slot, heap_node[source],
-        key[source, _F], key[source, _H], key[source, _SEQ],
+        heap_node, position, key, slot, heap_node[_u(source)],
+        key[_u(source), _F], key[_u(source), _H], key[_u(source), _SEQ],
     )  # fmt: skip
 
 
@@ -187,8 +192,8 @@ def _sift_up(heap_node, position, key, slot, node, f, h, seq):
 @numba.njit(inline="always")
 def _sift_down(heap_node, position, key, size):
     """Put the node in heap slot ``size`` (just past the heap's end) at the root or below."""
-    node = heap_node[size]
-    f, h, seq = key[size, _F], key[size, _H], key[size, _SEQ]
+    node = heap_node[_u(size)]
+    f, h, seq = key[_u(size), _F], key[_u(size), _H], key[_u(size), _SEQ]
     slot = 0
     while True:
         child = 2 * slot + 1
@@ -196,7 +201,9 @@ def _sift_down(heap_node, position, key, size):
             break
         right = child + 1
         if right < size:
-            child += _before(key[right, _F], key[right, _H], key[right, _SEQ], key, child)
+            child += _before(
+                key[_u(right), _F], key[_u(right), _H], key[_u(right), _SEQ], key, child
+            )
         if _before(f, h, seq, key, child):
             break
         _move(heap_node, position, key, slot, child)
@@ -223,12 +230,12 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
     if generations == 0:
         for k in range(generated):
             node = generated_nodes[k]
-            g[node] = np.inf
-            parent[node] = -1
-            closed[node] = False
-            position[node] = -1
-        g[start] = 0.0
-        parent[start] = start
+            g[_u(node)] = np.inf
+            parent[_u(node)] = -1
+            closed[_u(node)] = False
+            position[_u(node)] = -1
+        g[_u(start)] = 0.0
+        parent[_u(start)] = start
         generated_nodes[0] = start
         h = _heuristic(start, ny, goal_i, goal_j, kind)
         _put(heap_node, position, key, 0, start, h, h, 0.0)
@@ -240,11 +247,11 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
             break
         current = heap_node[0]
         size -= 1
-        position[current] = -1
+        position[_u(current)] = -1
         if size > 0:
             _sift_down(heap_node, position, key, size)
-        closed[current] = True
-        expanded_order[expanded] = current
+        closed[_u(current)] = True
+        expanded_order[_u(expanded)] = current
         expanded += 1
         if current == goal:
             outcome = FOUND
@@ -252,10 +259,10 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
         if rule is None:
             count = 0
             for d in range(8):
-                if move_ok[d, current]:
-                    out_node[count] = current + offsets[d]
-                    out_via[count] = current
-                    out_cost[count] = costs[d]
+                if move_ok[d, _u(current)]:
+                    out_node[_u(count)] = current + offsets[d]
+                    out_via[_u(count)] = current
+                    out_cost[_u(count)] = costs[d]
                     count += 1
         else:
             count = rule(
@@ -264,20 +271,20 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
             )  # fmt: skip
         for k in range(count):
             node, via = out_node[k], out_via[k]
-            candidate = g[via] + out_cost[k]
-            if closed[node] or candidate >= g[node] - _F_TIE:
+            candidate = g[_u(via)] + out_cost[k]
+            if closed[_u(node)] or candidate >= g[_u(node)] - _F_TIE:
                 continue
-            g[node] = candidate
-            parent[node] = via
-            slot = position[node]
+            g[_u(node)] = candidate
+            parent[_u(node)] = via
+            slot = position[_u(node)]
             if slot < 0:
                 slot = size
                 size += 1
-                generated_nodes[generated] = node
+                generated_nodes[_u(generated)] = node
                 generated += 1
                 h = _heuristic(node, ny, goal_i, goal_j, kind)
             else:  # a lower g for a node in the heap: its h is there already
-                h = key[slot, _H]
+                h = key[_u(slot), _H]
             _sift_up(heap_node, position, key, slot, node, candidate + h, h, float(-generations))
             generations += 1
     counters[HEAP_SIZE], counters[GENERATIONS] = size, generations
