@@ -161,6 +161,56 @@ def test_valid_start_with_an_invalid_cell_centre_connects_to_a_neighbouring_cent
     assert ss.getSolutionPath().check()
 
 
+def checked_cell(si, graph, point, towards_cell):
+    """The cell a start (``towards_cell``) or goal at ``point`` joins, asking only
+    ``si.checkMotion``: its own cell, else the nearest neighbouring one, by cell index
+    among equally near ones."""
+    spec, (x, y) = graph.spec, point
+    home = spec.cell_of(x, y)
+    candidates = sorted(
+        (np.hypot(cx - x, cy - y), (di, dj) != (0, 0), i, j)
+        for di in (-1, 0, 1)
+        for dj in (-1, 0, 1)
+        for i, j in [(home[0] + di, home[1] + dj)]
+        if 0 <= i < spec.shape[0] and 0 <= j < spec.shape[1] and graph.accepted[i, j]
+        for cx, cy in [spec.centre(i, j)]
+    )
+    state, centre = si.allocState(), si.allocState()
+    state[0], state[1] = x, y
+    for _, _, i, j in candidates:
+        centre[0], centre[1] = spec.centre(i, j)
+        if si.checkMotion(state, centre) if towards_cell else si.checkMotion(centre, state):
+            return (i, j)
+    return None
+
+
+@pytest.mark.parametrize("resolution", [0.05, 0.2])
+def test_start_and_goal_join_the_cells_check_motion_alone_would_choose(
+    resolution, lab_world, lab_model
+):
+    ss = make_setup(scenario="case2")
+    si = ss.getSpaceInformation()
+    planner = ModifiedAStar(si, resolution=resolution)
+    ss.setPlanner(planner)
+    assert ss.solve(10.0).getStatus() == EXACT
+    graph, model = planner.search_graph(), si.getStateValidityChecker().model
+    points = np.random.default_rng(3).uniform(*lab_world.bounds, size=(6000, 2))
+    radii = lab_model.free_radii(points)
+    # Valid states near the surfaces, where the free radii certify only some motions.
+    near = points[(radii >= 0) & (radii < 0.03)][:150]
+    assert len(near) == 150
+    state = si.allocState()
+    asked_fcl = []
+    for towards_cell in (True, False):
+        for point in near:
+            state[0], state[1] = point
+            before = model.fcl_queries
+            cell = planner._connect(graph, state, towards_cell)
+            asked_fcl.append(model.fcl_queries > before)
+            assert cell == checked_cell(si, graph, point, towards_cell), point
+    assert 0 < sum(asked_fcl) < len(asked_fcl)  # both certified and checked motions
+
+
 def test_validity_grid_is_reused_across_clear_and_rebuilt_for_a_new_checker():
     ss, checker = counting_setup(scenario="case3")
     si = ss.getSpaceInformation()

@@ -43,9 +43,10 @@ def test_planner_instances_on_one_setup_share_one_validity_grid():
     np.testing.assert_array_equal(
         planners[1].search_graph().move_ok, planners[3].search_graph().move_ok
     )
-    # After the first, a solve asks FCL only about joining the start and goal to cells.
+    # After the first, a solve asks FCL only about the start and goal states: their free
+    # radii and their cells' certify the motions that join them.
     assert queries[0] > 50
-    assert max(queries[1:]) < 20
+    assert queries[1:] == [2, 2, 2]
 
 
 def test_another_resolution_or_checker_gets_its_own_grid():

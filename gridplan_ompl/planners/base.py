@@ -26,7 +26,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from .. import compilation
-from ..batch_validity import motions_valid
+from ..batch_validity import free_radii, motions_valid
 from ..errors import GridplanInputError
 from ..grid import GridSpec, GridValidity, compute_grid_validity
 from ..grid.directions import MOVE_COSTS, node_offsets
@@ -278,7 +278,11 @@ class GridPlanner(ob.Planner):
         self, graph: SearchGraph, state: ob.State, towards_cell: bool
     ) -> tuple[int, int] | None:
         """The cell whose centre the state reaches by a valid motion: its own cell if it
-        can, else the nearest of the eight neighbouring cells."""
+        can, else the nearest of the eight neighbouring cells.
+
+        A motion shorter than the free radii of its two ends together is valid without a
+        check (every state on it is within one of them); ``si.checkMotion`` decides the
+        others."""
         si = self.getSpaceInformation()
         spec = graph.spec
         x, y = state[0], state[1]
@@ -291,10 +295,17 @@ class GridPlanner(ob.Planner):
                 i, j = home[0] + di, home[1] + dj
                 if 0 <= i < spec.shape[0] and 0 <= j < spec.shape[1] and graph.accepted[i, j]:
                     cx, cy = spec.centre(i, j)
-                    candidates.append((math.hypot(cx - x, cy - y), (di, dj) != (0, 0), i, j))
+                    candidates.append(
+                        (math.hypot(cx - x, cy - y), (di, dj) != (0, 0), i, j, cx, cy)
+                    )
+        candidates.sort()
+        points = [(x, y)] + [(cx, cy) for *_, cx, cy in candidates]
+        own_radius, *radii = free_radii(si, np.array(points)).tolist()
         centre = si.allocState()
-        for _, _, i, j in sorted(candidates):
-            centre[0], centre[1] = spec.centre(i, j)
+        for (distance, _, i, j, cx, cy), radius in zip(candidates, radii, strict=True):
+            if own_radius + radius > distance:
+                return (i, j)
+            centre[0], centre[1] = cx, cy
             motion = (
                 si.checkMotion(state, centre) if towards_cell else si.checkMotion(centre, state)
             )
@@ -356,8 +367,11 @@ class GridPlanner(ob.Planner):
 
 def _grid_steps(nodes: np.ndarray, ny: int) -> tuple[int, int]:
     """(moves, cost in the paper's units) of a cell sequence."""
-    steps = np.abs(np.diff(np.stack(np.divmod(nodes, ny), axis=1), axis=0))
-    diagonal, longest = steps.min(axis=1), steps.max(axis=1)
+    i, j = np.divmod(nodes, ny)
+    di, dj = np.abs(np.diff(i)), np.abs(np.diff(j))
+    diagonal, longest = np.minimum(di, dj), np.maximum(di, dj)
+    cost = 14 * diagonal + 10 * (longest - diagonal)
     on_grid = (diagonal == 0) | (diagonal == longest)
-    cost = np.where(on_grid, 14 * diagonal + 10 * (longest - diagonal), 10 * np.hypot(*steps.T))
-    return len(steps), round(float(cost.sum()))
+    if not on_grid.all():  # an any-angle planner's segments
+        cost = np.where(on_grid, cost, 10 * np.hypot(di, dj))
+    return len(di), round(float(cost.sum()))
