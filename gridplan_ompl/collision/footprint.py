@@ -24,7 +24,8 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-import trimesh
+
+from .triangles import TriangleMesh, bounds, triangles
 
 # Most vertices of a triangle clipped by two parallel planes.
 _MAX_VERTICES = 5
@@ -57,18 +58,19 @@ class Footprint:
 
 
 def build_footprint(
-    mesh: trimesh.Trimesh, band: tuple[float, float], tolerance: float, reach: float
+    mesh: TriangleMesh, band: tuple[float, float], tolerance: float, reach: float
 ) -> Footprint:
     """The footprint of ``mesh`` in ``band``; distances beyond ``reach`` need not be exact."""
-    triangles = np.asarray(mesh.triangles, dtype=float)
+    corners = triangles(mesh)
+    extent = bounds(mesh)
     size = max(reach / 2, 0.05)
-    origin = np.asarray(mesh.bounds[0, :2], dtype=float) - reach - size
-    top = np.asarray(mesh.bounds[1, :2], dtype=float) + reach + size
+    origin = extent[0, :2] - reach - size
+    top = extent[1, :2] + reach + size
     nx, ny = (int(n) for n in np.ceil((top - origin) / size))
     shape = (nx, ny)
 
     def polygon_set(z_low: float, z_high: float) -> PolygonSet:
-        polygons = _floor_polygons(triangles, z_low, z_high)
+        polygons = _floor_polygons(corners, z_low, z_high)
         return _indexed(polygons, origin, size, shape, reach)
 
     return Footprint(

@@ -15,13 +15,13 @@ import math
 
 import fcl
 import numpy as np
-import trimesh
 
 from ..checks import non_negative_number
 from ..robot import Robot
 from .footprint import build_footprint, surface_radii
 from .raster import SectionRaster, build_section_raster
 from .solids import solid_labels
+from .triangles import TriangleMesh
 
 # Answers decided without FCL keep this far from the decision boundary, so FCL's own
 # tolerance can never disagree with them (its distances to vertical edges of the lab
@@ -42,7 +42,7 @@ class CollisionModel:
 
     def __init__(
         self,
-        mesh: trimesh.Trimesh,
+        mesh: TriangleMesh,
         robot: Robot,
         safety_margin: float = 0.0,
         component_labels: np.ndarray | None = None,

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 from ompl import base as ob
-from scipy import ndimage
 
 from ..checks import finite_number, non_negative_number, positive_number
 from ..errors import GridplanInputError
@@ -113,6 +112,8 @@ class OccupancyValidityChecker(ModelValidityChecker):
 def _clearance_cells(grid: OccupancyGrid) -> np.ndarray:
     """(nx, ny) distance in cells from each cell's centre to the nearest blocked cell's
     centre, cells beyond the grid included (inf where nothing is blocked)."""
+    from scipy import ndimage  # here, not at import: it adds 0.1 s to every process
+
     padded = np.pad(grid.blocked, 1, constant_values=grid.beyond_blocked)
     if not padded.any():
         return np.full(grid.shape, np.inf)

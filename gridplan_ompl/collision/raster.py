@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-import trimesh
+
+from .triangles import TriangleMesh, bounds, plane_section
 
 
 @dataclass(frozen=True)
@@ -55,15 +56,16 @@ def _exclude_inside(points, radii, inside, origin, spacing):
 
 
 def build_section_raster(
-    mesh: trimesh.Trimesh,
+    mesh: TriangleMesh,
     component_labels: np.ndarray,
     band: tuple[float, float],
     reach: float,
 ) -> SectionRaster:
     """The raster of ``mesh`` for a robot of radius ``reach`` occupying heights ``band``."""
     spacing = min(0.02, reach / 2)
-    low = mesh.bounds[0, :2] - (reach + 2 * spacing)
-    high = mesh.bounds[1, :2] + (reach + 2 * spacing)
+    extent = bounds(mesh)
+    low = extent[0, :2] - (reach + 2 * spacing)
+    high = extent[1, :2] + (reach + 2 * spacing)
     nx, ny = (np.ceil((high - low) / spacing).astype(int) + 1).tolist()
     xs = low[0] + np.arange(nx) * spacing
     ys = low[1] + np.arange(ny) * spacing
@@ -71,12 +73,12 @@ def build_section_raster(
     return SectionRaster(origin=low, spacing=float(spacing), inside=inside)
 
 
-def _section_height(mesh: trimesh.Trimesh, band: tuple[float, float]) -> float:
+def _section_height(mesh: TriangleMesh, band: tuple[float, float]) -> float:
     """A height inside ``band`` as far as possible from every vertex height.
 
     Slicing exactly through a horizontal face or a vertex gives degenerate segments.
     """
-    heights = np.unique(mesh.vertices[:, 2])
+    heights = np.unique(np.asarray(mesh.vertices)[:, 2])
     levels = np.concatenate(
         [[band[0]], heights[(heights > band[0]) & (heights < band[1])], [band[1]]]
     )
@@ -85,7 +87,7 @@ def _section_height(mesh: trimesh.Trimesh, band: tuple[float, float]) -> float:
 
 
 def _inside_section(
-    mesh: trimesh.Trimesh,
+    mesh: TriangleMesh,
     component_labels: np.ndarray,
     height: float,
     xs: np.ndarray,
@@ -96,9 +98,7 @@ def _inside_section(
     Solids may overlap, so parity is taken per component and the results OR-ed.
     """
     inside = np.zeros((len(ys), len(xs)), dtype=bool)
-    segments, faces = trimesh.intersections.mesh_plane(
-        mesh, plane_normal=[0, 0, 1], plane_origin=[0, 0, height], return_faces=True
-    )
+    segments, faces = plane_section(mesh, height)
     if len(segments) == 0:
         return inside
     segments = segments[:, :, :2]

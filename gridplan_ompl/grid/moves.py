@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy import ndimage
 
 from .directions import DIRECTIONS
 
@@ -16,6 +15,8 @@ def footprint_accepted(cell_valid: np.ndarray, radius_cells: float) -> np.ndarra
     reach = int(np.floor(radius_cells + 1e-9))
     if reach < 1:
         return cell_valid.copy()
+    from scipy import ndimage  # here, not at import: it adds 0.1 s to every process
+
     offsets = np.arange(-reach, reach + 1)
     disk = offsets[:, None] ** 2 + offsets[None, :] ** 2 <= radius_cells**2 + 1e-9
     return ndimage.binary_erosion(cell_valid, structure=disk, border_value=0)

@@ -18,7 +18,7 @@ import time
 import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 from ompl import base as ob
@@ -86,9 +86,8 @@ class GridPlanner(ob.Planner):
     """Base of the grid planners; see the subclasses for each algorithm."""
 
     paper_heuristic: ClassVar[str] = "euclidean"
-    # search.SINGLE_STEPS or a compiled rule of signature search.EXPANSION_RULE; each
-    # subclass sets its own.
-    expansion_rule: Any
+    # search.SINGLE_STEPS or a search.ExpansionRule; each subclass sets its own.
+    expansion_rule: search.ExpansionRule | None
 
     def __init__(
         self,

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numba
 import numpy as np
-from scipy import ndimage
 
 from ..grid.moves import forbid_corner_cutting, moves_between
 from . import search
@@ -160,6 +159,8 @@ def irregular_cells(accepted: np.ndarray, move_ok: np.ndarray) -> np.ndarray:
     """(nx, ny) bool: cells within ``_RULE_REACH`` moves of a move whose presence differs
     from the plain grid's (every move between accepted cells, no corner cutting), e.g. a
     move between two valid cell centres whose motion is invalid."""
+    from scipy import ndimage  # here, not at import: it adds 0.1 s to every process
+
     plain = forbid_corner_cutting(moves_between(accepted, np.ones_like(move_ok)), accepted)
     odd = (plain != move_ok).any(axis=0)
     reach = np.ones((2 * _RULE_REACH + 1,) * 2, dtype=bool)

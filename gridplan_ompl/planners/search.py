@@ -24,6 +24,9 @@ argument when nothing reads them afterwards.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from functools import cached_property
+from typing import Any
 
 import numba
 import numpy as np
@@ -86,9 +89,30 @@ EXPANSION_RULE = types.int64(
 SINGLE_STEPS = None
 
 
-def expansion_rule(function):
-    """Compile ``function`` as an expansion rule (a cached numba cfunc)."""
-    return cached_cfunc(EXPANSION_RULE, function)
+class ExpansionRule(types.WrapperAddressProtocol):
+    """An expansion rule: ``function`` as a numba cfunc of signature EXPANSION_RULE,
+    compiled (or loaded from numba's cache) when the search first calls it, so that
+    importing the planners compiles and loads nothing. Numba passes it to the search as
+    it passes a cfunc (its wrapper address protocol)."""
+
+    def __init__(self, function: Callable) -> None:
+        self.function = function
+        self.__doc__ = function.__doc__
+
+    @cached_property
+    def compiled(self) -> Any:
+        return cached_cfunc(EXPANSION_RULE, self.function)
+
+    def __wrapper_address__(self) -> int:
+        return self.compiled.address
+
+    def signature(self) -> Any:
+        return EXPANSION_RULE
+
+
+def expansion_rule(function: Callable) -> ExpansionRule:
+    """``function`` as an expansion rule (see ExpansionRule)."""
+    return ExpansionRule(function)
 
 
 class SearchState:

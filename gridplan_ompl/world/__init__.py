@@ -1,6 +1,7 @@
 """Worlds the robot plans in (any kind behind one interface), and named queries in them."""
 
-from .ace_lab import ace_lab_parts, build_ace_lab, write_ace_lab
+from typing import TYPE_CHECKING, Any
+
 from .floor_plan import (
     ZOOM_MARGIN,
     draw_floor_plan,
@@ -23,6 +24,9 @@ from .occupancy import (
 from .ros_map import load_ros_map, map_server_values, read_map_yaml
 from .scenarios import Scenario, load_scenarios, own_scenarios, scenarios_beside
 from .world import Bounds, World, default_resolution, load_world
+
+if TYPE_CHECKING:
+    from .ace_lab import ace_lab_parts, build_ace_lab, write_ace_lab
 
 __all__ = [
     "FREE",
@@ -58,3 +62,15 @@ __all__ = [
     "view_box",
     "write_ace_lab",
 ]
+
+# The lab generator builds its solids with trimesh: loaded on first use, so that planning
+# does not import trimesh.
+_LAB_GENERATOR = {"ace_lab_parts", "build_ace_lab", "write_ace_lab"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAB_GENERATOR:
+        from . import ace_lab
+
+        return getattr(ace_lab, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -2,18 +2,21 @@
 
 from __future__ import annotations
 
+from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 from ompl import base as ob
 
 from ..collision import CollisionModel, FclValidityChecker, solid_labels
+from ..collision.triangles import MeshArrays, TriangleMesh, bounds, plane_section
 from ..errors import GridplanInputError
 from ..robot import Robot
+from .stl import StlError, read_stl
 
 if TYPE_CHECKING:
+    import trimesh
     from matplotlib.axes import Axes
 
 
@@ -22,33 +25,43 @@ class MeshWorld:
 
     ``bounds`` is the mesh's (x, y) footprint, which for a walled room is the outside of
     its walls. Constructing one validates the mesh (triangles present, finite vertices,
-    every component closed) and raises GridplanInputError otherwise.
+    every component closed) and raises GridplanInputError otherwise. ``geometry`` is the
+    mesh as given (a ``trimesh.Trimesh``, or plain arrays as read from STL); ``mesh`` is
+    it as a ``trimesh.Trimesh``, built on first use from plain arrays (planning never
+    needs one).
     """
 
     def __init__(
-        self, mesh: trimesh.Trimesh, name: str = "world", source: Path | None = None
+        self, mesh: trimesh.Trimesh | TriangleMesh, name: str = "world", source: Path | None = None
     ) -> None:
         where = f"world mesh {source}" if source is not None else f"world mesh {name!r}"
         labels = solid_labels(mesh, where)
-        low, high = mesh.bounds[0, :2], mesh.bounds[1, :2]
+        low, high = bounds(mesh)[:, :2]
         self.name = name
-        self.mesh = mesh
+        self.geometry = mesh
         self.component_labels = labels  # (faces,) the solid each face belongs to
         self.bounds = ((float(low[0]), float(low[1])), (float(high[0]), float(high[1])))
         self.source = source
 
+    @cached_property
+    def mesh(self) -> trimesh.Trimesh:
+        """The obstacles as a ``trimesh.Trimesh``."""
+        if not isinstance(self.geometry, MeshArrays):
+            return self.geometry
+        import trimesh
+
+        return trimesh.Trimesh(self.geometry.vertices, self.geometry.faces, process=False)
+
     def validity_checker(
         self, si: ob.SpaceInformation, robot: Robot, safety_margin: float = 0.0
     ) -> FclValidityChecker:
-        model = CollisionModel(self.mesh, robot, safety_margin, self.component_labels)
+        model = CollisionModel(self.geometry, robot, safety_margin, self.component_labels)
         return FclValidityChecker(si, model)
 
     def outlines(self, height: float) -> np.ndarray:
         """(K, 2, 2) segments (x, y) of the obstacles cut at ``height``."""
-        segments = trimesh.intersections.mesh_plane(
-            self.mesh, plane_normal=[0, 0, 1], plane_origin=[0, 0, height]
-        )
-        return np.asarray(segments).reshape(-1, 2, 3)[:, :, :2]
+        segments, _ = plane_section(self.geometry, height)
+        return segments[:, :, :2]
 
     def draw(self, ax: Axes, robot: Robot) -> None:
         """The obstacles cut at the robot's mid-height."""
@@ -61,15 +74,29 @@ class MeshWorld:
 
 
 def load_mesh_world(path: Path) -> MeshWorld:
-    """Read a world mesh (STL, OBJ, PLY, ... through trimesh)."""
+    """Read a world mesh: STL with numpy alone, other formats (OBJ, PLY, ...) through
+    trimesh, imported only for them."""
     if not path.is_file():
         raise GridplanInputError(
             f"world mesh {path} not found; pass the path of an STL or OBJ file"
         )
+    if path.suffix.lower() == ".stl":
+        try:
+            mesh: trimesh.Trimesh | TriangleMesh = read_stl(path)
+        except (OSError, StlError) as err:
+            raise GridplanInputError(f"world mesh {path} could not be read: {err}") from None
+    else:
+        mesh = _trimesh_file(path)
+    return MeshWorld(mesh, name=path.stem, source=path)
+
+
+def _trimesh_file(path: Path) -> trimesh.Trimesh:
+    import trimesh
+
     try:
         mesh = trimesh.load(path, force="mesh")
     except Exception as err:  # trimesh raises many types for unreadable files
         raise GridplanInputError(f"world mesh {path} could not be read: {err}") from None
     if not isinstance(mesh, trimesh.Trimesh):
         raise GridplanInputError(f"world mesh {path} holds no triangles")
-    return MeshWorld(mesh, name=path.stem, source=path)
+    return mesh

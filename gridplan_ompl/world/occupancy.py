@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 from ompl import base as ob
 
 from ..checks import non_negative_number, positive_number
@@ -24,6 +23,7 @@ from ..robot import Robot
 from .mesh import MeshWorld
 
 if TYPE_CHECKING:
+    import trimesh
     from matplotlib.axes import Axes
 
 # Cell codes of OccupancyWorld.cells.
@@ -139,6 +139,8 @@ def occupancy_mesh(world: OccupancyWorld, height: float = EXTRUSION_HEIGHT) -> t
 
     Nothing is extruded beyond the grid.
     """
+    import trimesh  # only here: planning on an occupancy grid never needs it
+
     height = positive_number(height, "extrusion height (m)")
     rectangles = blocked_rectangles(world.grid.blocked)
     if len(rectangles) == 0:
