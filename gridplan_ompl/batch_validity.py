@@ -85,6 +85,12 @@ def states_valid(
     return valid
 
 
+@overload
+def free_radii(si: ob.SpaceInformation, points: np.ndarray) -> np.ndarray: ...
+@overload
+def free_radii(
+    si: ob.SpaceInformation, points: np.ndarray, should_stop: Callable[[], bool]
+) -> np.ndarray | None: ...
 def free_radii(
     si: ob.SpaceInformation, points: np.ndarray, should_stop: Callable[[], bool] = _never
 ) -> np.ndarray | None:

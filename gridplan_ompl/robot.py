@@ -13,13 +13,16 @@ import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import yourdfpy
 
 from .checks import positive_number
 from .errors import GridplanInputError
 from .resources import default_robot_file
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 Vector = tuple[float, float, float]
 Matrix = tuple[Vector, Vector, Vector]
@@ -114,6 +117,8 @@ class _RobotFileReader:
         )
 
     def parsed_urdf(self) -> yourdfpy.URDF:
+        import yourdfpy  # here: it imports trimesh, which nothing else planning needs
+
         try:
             urdf = yourdfpy.URDF.load(str(self.path), build_scene_graph=True, load_meshes=False)
         except KeyError as err:

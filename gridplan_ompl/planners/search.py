@@ -86,7 +86,7 @@ EXPANSION_RULE = types.int64(
 
 # The expansion rule built into the loop: every allowed single move from the expanded
 # node, at its cost (A*'s successors).
-SINGLE_STEPS = None
+SINGLE_STEPS: ExpansionRule | None = None
 
 
 class ExpansionRule(types.WrapperAddressProtocol):

@@ -10,7 +10,7 @@ import numpy as np
 from ompl import base as ob
 
 from ..collision import CollisionModel, FclValidityChecker, solid_labels
-from ..collision.triangles import MeshArrays, TriangleMesh, bounds, plane_section
+from ..collision.triangles import TriangleMesh, bounds, plane_section
 from ..errors import GridplanInputError
 from ..robot import Robot
 from .stl import StlError, read_stl
@@ -46,10 +46,10 @@ class MeshWorld:
     @cached_property
     def mesh(self) -> trimesh.Trimesh:
         """The obstacles as a ``trimesh.Trimesh``."""
-        if not isinstance(self.geometry, MeshArrays):
-            return self.geometry
         import trimesh
 
+        if isinstance(self.geometry, trimesh.Trimesh):
+            return self.geometry
         return trimesh.Trimesh(self.geometry.vertices, self.geometry.faces, process=False)
 
     def validity_checker(
