@@ -5,15 +5,29 @@ the zero joint configuration); this module reads only our own ``<motion_limits>`
 element by hand. From them come what planning, time parameterisation and simulation
 need: the vertical collision cylinder that bounds the robot body, the two continuous
 wheel joints, the drive limits, and the robot's total mass and inertia.
+
+Importing yourdfpy takes about half a second (it imports trimesh), more than a whole
+planning query: a robot once read is kept in a cache folder (``GRIDPLAN_CACHE_DIR``, else
+``$XDG_CACHE_HOME/gridplan_ompl``, else ``~/.cache/gridplan_ompl``) under a digest of the
+file's bytes, this reader's source and yourdfpy's version, so later processes read it
+back without yourdfpy. A file that fails to read is never kept; a cache that cannot be
+read or written is ignored.
 """
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
+import hashlib
+import json
 import math
+import os
+import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from importlib import metadata
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -64,7 +78,48 @@ class Robot:
 def load_robot(path: str | Path | None = None) -> Robot:
     """Read a robot from a URDF file (default: the shipped ``robot/turtlebot2.urdf``)."""
     path = Path(path) if path is not None else default_robot_file()
-    return _RobotFileReader(path).read()
+    if not path.is_file():
+        raise GridplanInputError(f"robot file {path} not found; pass the path of a URDF file")
+    kept = _cache_file(path)
+    with contextlib.suppress(OSError, ValueError, TypeError, KeyError, AttributeError):
+        return _robot_from_json(json.loads(kept.read_text()), path)
+    robot = _RobotFileReader(path).read()
+    with contextlib.suppress(OSError):
+        _write_atomically(kept, json.dumps(_robot_to_json(robot)))
+    return robot
+
+
+def _cache_file(path: Path) -> Path:
+    """Where the robot read from ``path`` is kept: named by a digest of everything the
+    reading depends on (the file, this module, yourdfpy's version)."""
+    digest = hashlib.sha256(path.read_bytes())
+    digest.update(Path(__file__).read_bytes())
+    digest.update(metadata.version("yourdfpy").encode())
+    folder = os.environ.get("GRIDPLAN_CACHE_DIR") or Path(
+        os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache", "gridplan_ompl"
+    )
+    return Path(folder) / "robots" / f"{digest.hexdigest()}.json"
+
+
+def _robot_to_json(robot: Robot) -> dict:
+    fields = dataclasses.asdict(robot)
+    del fields["source"]
+    return fields
+
+
+def _robot_from_json(fields: dict, path: Path) -> Robot:
+    def tuples(value: Any) -> Any:
+        return tuple(tuples(item) for item in value) if isinstance(value, list) else value
+
+    return Robot(**{name: tuples(value) for name, value in fields.items()}, source=path)
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    """``text`` into ``path``, which another process never sees half written."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.NamedTemporaryFile("w", dir=path.parent, delete=False) as file:
+        file.write(text)
+    os.replace(file.name, path)
 
 
 class _RobotFileReader:
@@ -75,10 +130,6 @@ class _RobotFileReader:
         return GridplanInputError(f"robot file {self.path}: {problem}")
 
     def read(self) -> Robot:
-        if not self.path.is_file():
-            raise GridplanInputError(
-                f"robot file {self.path} not found; pass the path of a URDF file"
-            )
         # Strict XML first: yourdfpy falls back to a recovering parser on broken XML.
         try:
             root = ET.parse(self.path).getroot()

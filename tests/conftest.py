@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
+import os
+import tempfile
+
 import pytest
 
 from gridplan_ompl.collision import CollisionModel
 from gridplan_ompl.robot import load_robot
 from gridplan_ompl.world import load_world
+
+# Robots read from URDF are kept in a cache folder: one of this session's own, so that
+# the tests read every robot file for real once (subprocesses inherit it).
+os.environ["GRIDPLAN_CACHE_DIR"] = tempfile.mkdtemp(prefix="gridplan-cache-")
 
 
 @pytest.fixture(scope="session")

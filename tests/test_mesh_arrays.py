@@ -5,7 +5,7 @@ STL plans without importing it."""
 from __future__ import annotations
 
 import json
-import pickle
+import os
 import subprocess
 import sys
 
@@ -123,23 +123,28 @@ def test_bounds_are_those_of_the_faces_corners():
     np.testing.assert_array_equal(bounds(stray), box.bounds)
 
 
-def test_planning_on_the_lab_imports_neither_trimesh_nor_scipy_ndimage(tmp_path, turtlebot):
-    # The robot comes ready made: reading its URDF (yourdfpy) imports trimesh.
-    robot_file = tmp_path / "robot.pickle"
-    robot_file.write_bytes(pickle.dumps(turtlebot))
-    script = f"""
-import json, pickle, sys
+def test_planning_on_the_lab_imports_neither_trimesh_nor_scipy_ndimage(tmp_path):
+    # The first process reads the robot's URDF with yourdfpy, which imports trimesh; later
+    # processes read the robot back from the cache folder (this one's own).
+    script = """
+import json, sys
 from gridplan_ompl import JumpAStar, ModifiedAStar, make_setup
 
-robot = pickle.loads(open({str(robot_file)!r}, "rb").read())
 for planner in (ModifiedAStar, JumpAStar):
-    ss = make_setup(scenario="case2", robot=robot)
+    ss = make_setup(scenario="case2")
     ss.setPlanner(planner(ss.getSpaceInformation()))
     ss.solve(60.0)
     assert ss.haveExactSolutionPath()
 print(json.dumps([m for m in ("trimesh", "scipy.ndimage", "yourdfpy") if m in sys.modules]))
 """
-    run = subprocess.run(
-        [sys.executable, "-c", script], capture_output=True, text=True, check=True, timeout=600
-    )
-    assert json.loads(run.stdout.strip().splitlines()[-1]) == []
+    environment = {**os.environ, "GRIDPLAN_CACHE_DIR": str(tmp_path)}
+    loaded = [
+        json.loads(
+            subprocess.run(
+                [sys.executable, "-c", script],
+                capture_output=True, text=True, check=True, timeout=600, env=environment,
+            ).stdout.strip().splitlines()[-1]
+        )
+        for _ in range(2)
+    ]  # fmt: skip
+    assert "yourdfpy" in loaded[0] and loaded[1] == []
