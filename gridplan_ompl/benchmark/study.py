@@ -22,6 +22,7 @@ from ompl import tools as ot
 from tqdm import tqdm
 
 from ..checks import positive_number
+from ..cluster import Cluster, Task
 from ..errors import GridplanInputError
 from ..grid import GridSpec
 from ..problem import make_setup
@@ -36,6 +37,7 @@ from ..world import (
     load_world,
     scenarios_beside,
 )
+from .distributed import run_experiments
 from .figures import write_figures
 from .interrupts import DeferredInterrupt
 from .paper import PAPER_PLANNERS, paper_resolution
@@ -44,7 +46,6 @@ from .recorder import ExecutedRun, PlannerEvent, RunRecorder, run_benchmark
 from .table import write_table
 
 if TYPE_CHECKING:
-    from ..cluster import Cluster
     from ..trajectory import Trajectory
 
 # The lab's cases, the paper's three; another world's study takes every scenario of its
@@ -136,9 +137,8 @@ def run_study(
         if cluster is None:
             logs, recorders = _run_experiments(config, study, experiments, staging, show_progress)
         else:
-            from .distributed import run_experiments
-
-            results = run_experiments(cluster, config, experiments, show_progress)
+            tasks = _planner_tasks(config, experiments)
+            results = run_experiments(cluster, tasks, config.runs, show_progress)
             logs, recorders = _saved(study, experiments, results, staging)
         database = staging / f"{study.name}.db"
         with contextlib.redirect_stdout(io.StringIO()):  # it prints a line per planner
@@ -281,6 +281,27 @@ def _saved(
         if not experiment.paper_grid:
             recorders[experiment.case] = recorder
     return logs, recorders
+
+
+def _planner_tasks(config: StudyConfig, experiments: list[Experiment]) -> list[list[Task]]:
+    """Per experiment, one task per planner (in the study's order) for a Dask worker, whose
+    own folder may differ from this process's: the study's paths made absolute."""
+    shipped = replace(config, world=_absolute(config.world), scenarios=_absolute(config.scenarios))
+    return [
+        [
+            Task(
+                f"{experiment.name} {planner}",
+                run_experiment_task,
+                (shipped, replace(experiment, planners=(planner,))),
+            )
+            for planner in experiment.planners
+        ]
+        for experiment in experiments
+    ]
+
+
+def _absolute(path: Path | None) -> Path | None:
+    return None if path is None else Path(path).resolve()
 
 
 def run_experiment_task(config: StudyConfig, experiment: Experiment) -> tuple[str, RunRecorder]:
