@@ -5,7 +5,8 @@ binding call per state. A checker may also offer batch queries over numpy arrays
 protocols below; ``FclValidityChecker`` offers all three). The functions here are how the grid
 planners and the trajectory stage ask: the batch query where the checker offers it, else
 ``si.isValid`` / ``si.checkMotion`` one by one, with the same answers either way. Work is
-split into chunks so that a caller can stop between them.
+split into chunks so that a caller can stop between them. A checker offers a query by
+a method of its class (as ``issubclass`` sees the protocols).
 """
 
 from __future__ import annotations
@@ -53,6 +54,19 @@ def _never() -> bool:
     return False
 
 
+_OFFERS: dict[tuple[type, type], bool] = {}
+
+
+def _offers(checker: object, protocol: type) -> bool:
+    """Does the checker's class offer ``protocol``? Decided once per class: typing's
+    isinstance check of a protocol takes about 20 us on Python 3.11, a tenth of a warm
+    query on a small map."""
+    key = (type(checker), protocol)
+    if key not in _OFFERS:
+        _OFFERS[key] = issubclass(*key)
+    return _OFFERS[key]
+
+
 @overload
 def states_valid(si: ob.SpaceInformation, points: np.ndarray) -> np.ndarray: ...
 @overload
@@ -66,7 +80,7 @@ def states_valid(
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     checker = si.getStateValidityChecker()
     valid = np.empty(len(points), dtype=bool)
-    if isinstance(checker, BatchStateChecker):
+    if _offers(checker, BatchStateChecker):
         for first in range(0, len(points), POINTS_PER_CHUNK):
             if should_stop():
                 return None
@@ -99,7 +113,7 @@ def free_radii(
     became true."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     checker = si.getStateValidityChecker()
-    if not isinstance(checker, FreeRadiusChecker):
+    if not _offers(checker, FreeRadiusChecker):
         valid = states_valid(si, points, should_stop)
         return None if valid is None else np.where(valid, 0.0, -np.inf)
     radii = np.empty(len(points))
@@ -134,7 +148,7 @@ def motions_valid(
     ends = np.asarray(ends, dtype=float).reshape(-1, 2)
     checker = si.getStateValidityChecker()
     valid = np.empty(len(starts), dtype=bool)
-    if isinstance(checker, BatchMotionChecker):
+    if _offers(checker, BatchMotionChecker):
         counts = _segment_counts(si, starts, ends)
         for segments in np.unique(counts).tolist():
             members = np.flatnonzero(counts == segments)
