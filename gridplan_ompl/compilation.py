@@ -4,6 +4,11 @@ The compiled kernels (``cache=True``) are kept on disk by numba: beside the pack
 sources, in the user's cache folder where the install is read-only, or in
 ``NUMBA_CACHE_DIR`` when that is set. Only a process that finds no cached copy compiles,
 which takes seconds; ``report`` says so once in OMPL's log.
+
+The kernels are compiled by calling numba on the defined function (``f = numba.njit()(f)``)
+rather than by decorating it: mutmut mutates only undecorated functions. The mutation run
+sets NUMBA_DISABLE_JIT (tests/conftest.py), so the kernels, their mutants among them, run
+as Python.
 """
 
 from __future__ import annotations
@@ -41,7 +46,14 @@ event.register("numba:compile", _timer)
 
 def cached_cfunc(signature: Any, function: Callable) -> Any:
     """``numba.cfunc(signature, cache=True)(function)``, its compile time noted when it was
-    not found in the cache (cfuncs compile outside numba's compile events)."""
+    not found in the cache (cfuncs compile outside numba's compile events).
+
+    Under NUMBA_DISABLE_JIT, ``function`` itself: numba then leaves the jitted kernels as
+    Python, which must call a rule as Python (a cfunc takes C pointers, not arrays); as a
+    staticmethod, so that a planner class holding it does not bind it. Mutation testing
+    runs that way (see ``[tool.mutmut]``)."""
+    if numba.config.DISABLE_JIT:  # type: ignore[attr-defined]  # set from the environment
+        return staticmethod(function)
     started = time.perf_counter()
     compiled = numba.cfunc(signature, cache=True)(function)
     if compiled.cache_hits == 0:

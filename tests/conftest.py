@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
+
+# mutmut (which sets MUTANT_UNDER_TEST) mutates the numba kernels too, and numba cannot
+# compile its trampolines: under it they run as Python. Set before numba is imported.
+if "MUTANT_UNDER_TEST" in os.environ:
+    os.environ["NUMBA_DISABLE_JIT"] = "1"
 
 from gridplan_ompl.collision import CollisionModel
 from gridplan_ompl.robot import load_robot

@@ -120,14 +120,16 @@ def _clearance_cells(grid: OccupancyGrid) -> np.ndarray:
     return np.ascontiguousarray(ndimage.distance_transform_edt(~padded)[1:-1, 1:-1])
 
 
-@numba.njit(cache=True)
 def _blocked_at(blocked, i, j, beyond_blocked):
     if 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]:
         return blocked[i, j]
     return beyond_blocked
 
 
-@numba.njit(cache=True)
+# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
+_blocked_at = numba.njit(cache=True)(_blocked_at)
+
+
 def _position_valid(x, y, blocked, clearance, x0, y0, resolution, radius, beyond_blocked):
     if not (math.isfinite(x) and math.isfinite(y)):
         return False
@@ -175,19 +177,25 @@ def _position_valid(x, y, blocked, clearance, x0, y0, resolution, radius, beyond
     return True
 
 
+_position_valid = numba.njit(cache=True)(_position_valid)
+
+
 # The window of cells is one cell wider on each side than the division says: rounding
 # may put a square's computed edge within the radius although the quotient says not.
-@numba.njit(cache=True)
 def _first_cell(x, radius, x0, resolution):
     return math.floor((x - radius - x0) / resolution) - 1
 
 
-@numba.njit(cache=True)
+_first_cell = numba.njit(cache=True)(_first_cell)
+
+
 def _end_cell(x, radius, x0, resolution):
     return math.floor((x + radius - x0) / resolution) + 2
 
 
-@numba.njit(cache=True)
+_end_cell = numba.njit(cache=True)(_end_cell)
+
+
 def _gap(x, low, high):
     """Distance from ``x`` to the interval [low, high] along one axis."""
     if x < low:
@@ -197,7 +205,9 @@ def _gap(x, low, high):
     return 0.0
 
 
-@numba.njit(cache=True)
+_gap = numba.njit(cache=True)(_gap)
+
+
 def _positions_valid(points, blocked, clearance, x0, y0, resolution, radius, beyond_blocked):
     valid = np.empty(points.shape[0], dtype=np.bool_)
     for k in range(points.shape[0]):
@@ -208,7 +218,9 @@ def _positions_valid(points, blocked, clearance, x0, y0, resolution, radius, bey
     return valid
 
 
-@numba.njit(cache=True)
+_positions_valid = numba.njit(cache=True)(_positions_valid)
+
+
 def _interiors_valid(
     starts, ends, segments, blocked, clearance, x0, y0, resolution, radius, beyond_blocked
 ):
@@ -225,3 +237,6 @@ def _interiors_valid(
                 valid[m] = False
                 break
     return valid
+
+
+_interiors_valid = numba.njit(cache=True)(_interiors_valid)

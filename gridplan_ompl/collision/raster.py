@@ -39,7 +39,6 @@ class SectionRaster:
         )  # fmt: skip
 
 
-@numba.njit(cache=True)
 def _exclude_inside(points, radii, inside, origin, spacing):
     rows, columns = inside.shape
     for k in range(len(points)):
@@ -52,6 +51,10 @@ def _exclude_inside(points, radii, inside, origin, spacing):
         j = min(max(int(np.rint((y - origin[1]) / spacing)), 0), rows - 1)
         if inside[j, i]:
             radii[k] = -math.inf
+
+
+# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
+_exclude_inside = numba.njit(cache=True)(_exclude_inside)
 
 
 def build_section_raster(

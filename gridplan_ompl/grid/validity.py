@@ -76,7 +76,6 @@ def compute_grid_validity(
     )
 
 
-@numba.njit(cache=True)
 def _certify_moves(radii, directions, forward, opposite, lengths, move_valid, unsure):
     """Mark the moves (both ways) whose cells' free radii add up to more than their
     length in ``move_valid``, the other moves between valid cells in ``unsure[k]`` (k
@@ -99,6 +98,10 @@ def _certify_moves(radii, directions, forward, opposite, lengths, move_valid, un
                 else:
                     unsure[k, i, j] = True
     return certified
+
+
+# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
+_certify_moves = numba.njit(cache=True)(_certify_moves)
 
 
 def _cell_radii(

@@ -10,7 +10,6 @@ from . import search
 from .base import GridPlanner
 
 
-@search.expansion_rule
 def single_steps(
     current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
 ):
@@ -23,6 +22,10 @@ def single_steps(
             out_cost[count] = costs[d]
             count += 1
     return count
+
+
+# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
+single_steps = search.expansion_rule(single_steps)
 
 
 class GridAStar(GridPlanner):

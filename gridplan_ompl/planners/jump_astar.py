@@ -11,7 +11,6 @@ from .base import SearchGraph
 from .modified_astar import ModifiedAStar
 
 
-@search.expansion_rule
 def two_cell_jumps(
     current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
 ):
@@ -35,6 +34,10 @@ def two_cell_jumps(
             out_cost[count] = costs[d]
             count += 1
     return count
+
+
+# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
+two_cell_jumps = search.expansion_rule(two_cell_jumps)
 
 
 def frontier_cells(move_ok: np.ndarray) -> np.ndarray:

@@ -26,7 +26,6 @@ _MOVE_ALONG = np.array([[6, 2, 5], [3, -1, 1], [7, 0, 4]], dtype=np.int64)
 _RULE_REACH = 2
 
 
-@numba.njit(inline="always")
 def _jump_straight(node, d, goal, move_ok, irregular, offsets):
     """(jump point, steps) of the straight jump along move d that has just entered
     ``node``, or (-1, steps) where it runs into a blocked move."""
@@ -47,7 +46,10 @@ def _jump_straight(node, d, goal, move_ok, irregular, offsets):
         steps += 1
 
 
-@numba.njit(inline="always")
+# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
+_jump_straight = numba.njit(inline="always")(_jump_straight)
+
+
 def _offer(node, via, cost, count, out):
     out_node, out_via, out_cost = out
     out_node[count] = node
@@ -56,7 +58,9 @@ def _offer(node, via, cost, count, out):
     return count + 1
 
 
-@numba.njit(inline="always")
+_offer = numba.njit(inline="always")(_offer)
+
+
 def _offer_jumps(current, e, later, count, goal, move_ok, irregular, offsets, costs, out):
     """Offer the jump points move e from ``current`` leads to; the new offer count.
 
@@ -90,7 +94,8 @@ def _offer_jumps(current, e, later, count, goal, move_ok, irregular, offsets, co
         if move_ok[part_b, node]:
             ahead = node + offsets[part_b]
             end_b, steps_b = _jump_straight(ahead, part_b, goal, move_ok, irregular, offsets)
-        found = (end_a >= 0) + (end_b >= 0)
+        # int(): in a pure-Python run numpy's bool + bool is a logical or.
+        found = int(end_a >= 0) + int(end_b >= 0)
         if found > 0 and count + found + 1 + later > search.MAX_OFFERS:
             return _offer(node, current, diagonal_cost, count, out)
         if end_a >= 0:
@@ -103,7 +108,9 @@ def _offer_jumps(current, e, later, count, goal, move_ok, irregular, offsets, co
         steps += 1
 
 
-@numba.njit(inline="always")
+_offer_jumps = numba.njit(inline="always")(_offer_jumps)
+
+
 def _arrival(current, back, ny):
     """The move by which ``current`` was entered on the way from jump point ``back``:
     the diagonal if they lie on one, else the straight move along the longer axis (the
@@ -117,7 +124,9 @@ def _arrival(current, back, ny):
     return _MOVE_ALONG[np.sign(di) + 1, np.sign(dj) + 1]
 
 
-@search.expansion_rule
+_arrival = numba.njit(inline="always")(_arrival)
+
+
 def jump_successors(
     current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
 ):
@@ -156,6 +165,9 @@ def jump_successors(
     return count
 
 
+jump_successors = search.expansion_rule(jump_successors)
+
+
 def irregular_cells(accepted: np.ndarray, move_ok: np.ndarray) -> np.ndarray:
     """(nx, ny) bool: cells within ``_RULE_REACH`` moves of a move whose presence differs
     from the plain grid's (every move between accepted cells, no corner cutting), e.g. a
@@ -166,7 +178,6 @@ def irregular_cells(accepted: np.ndarray, move_ok: np.ndarray) -> np.ndarray:
     return ndimage.binary_dilation(odd, structure=reach)
 
 
-@numba.njit(cache=True)
 def cells_between(jump_points, ny):
     """The nodes of the single moves between consecutive jump points, diagonal moves
     first, then straight ones; both ends included."""
@@ -187,6 +198,9 @@ def cells_between(jump_points, ny):
             cells[count] = a + i * ny + j
             count += 1
     return cells
+
+
+cells_between = numba.njit(cache=True)(cells_between)
 
 
 class JumpPointSearch(ModifiedAStar):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from ompl import base as ob
 
@@ -35,7 +37,7 @@ class ModifiedAStar(GridPlanner):
 
     paper_heuristic = "euclidean"
     # The successors are GridAStar's single steps: only the move rule differs.
-    expansion_rule = single_steps
+    expansion_rule: Any = single_steps
 
     def __init__(
         self,

@@ -124,7 +124,6 @@ class SearchState:
         self.counters[HEAP_SIZE] = self.counters[GENERATIONS] = self.counters[EXPANDED] = 0
 
 
-@numba.njit(cache=True)
 def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, budget, state):
     """Expand up to ``budget`` nodes with expansion rule ``rule``; return RUNNING, FOUND or
     EXHAUSTED.
@@ -265,7 +264,10 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
     return RUNNING
 
 
-@numba.njit(cache=True)
+# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
+search_kernel = numba.njit(cache=True)(search_kernel)
+
+
 def trace_path(parent, goal):
     """Nodes from the start (its own parent) to ``goal``, following ``parent``."""
     length = 1
@@ -279,3 +281,6 @@ def trace_path(parent, goal):
         nodes[k] = node
         node = parent[node]
     return nodes
+
+
+trace_path = numba.njit(cache=True)(trace_path)

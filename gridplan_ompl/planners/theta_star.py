@@ -19,7 +19,6 @@ from .modified_astar import ModifiedAStar
 _MOVE_ALONG = np.array([[6, 2, 5], [3, -1, 1], [7, 0, 4]], dtype=np.int64)
 
 
-@numba.njit(inline="always")
 def _next_crossing(ki, kj, ni, nj):
     """Which cell border the line from a cell centre to another ``ni`` cells away along i
     and ``nj`` along j crosses next, having crossed ``ki`` and ``kj``: 0 one along i,
@@ -37,7 +36,10 @@ def _next_crossing(ki, kj, ni, nj):
     return 2
 
 
-@numba.njit(inline="always")
+# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
+_next_crossing = numba.njit(inline="always")(_next_crossing)
+
+
 def _crossing_moves(a, b, ny):
     """(steps along i, along j, move along i, move along j, diagonal move) of the line
     from cell a to cell b."""
@@ -46,7 +48,9 @@ def _crossing_moves(a, b, ny):
     return abs(di), abs(dj), _MOVE_ALONG[si, 1], _MOVE_ALONG[1, sj], _MOVE_ALONG[si, sj]
 
 
-@numba.njit(inline="always")
+_crossing_moves = numba.njit(inline="always")(_crossing_moves)
+
+
 def line_of_sight(a, b, ny, move_ok, offsets):
     """Whether the segment between the centres of cells a and b stays on a chain of
     allowed moves: walking the cells the segment passes through in order, each step to
@@ -66,7 +70,9 @@ def line_of_sight(a, b, ny, move_ok, offsets):
     return True
 
 
-@numba.njit(cache=True)
+line_of_sight = numba.njit(inline="always")(line_of_sight)
+
+
 def sight_line_cells(a, b, ny, offsets):
     """The cells ``line_of_sight`` walks from a to b, both included."""
     ni, nj, move_i, move_j, move_ij = _crossing_moves(a, b, ny)
@@ -84,13 +90,17 @@ def sight_line_cells(a, b, ny, offsets):
     return cells[:count]
 
 
-@numba.njit(inline="always")
+sight_line_cells = numba.njit(cache=True)(sight_line_cells)
+
+
 def _distance(a, b, ny):
     di, dj = b // ny - a // ny, b % ny - a % ny
     return math.sqrt(di * di + dj * dj)
 
 
-@numba.njit(cache=True)
+_distance = numba.njit(inline="always")(_distance)
+
+
 def set_vertex(node, ny, g, parent, move_ok, expanded, offsets, costs):
     """Lazy Theta*'s check of an expanded node: if it cannot see its parent, its parent
     becomes the expanded neighbour it is reached from most cheaply by one move."""
@@ -108,7 +118,9 @@ def set_vertex(node, ny, g, parent, move_ok, expanded, offsets, costs):
     g[node] = best_cost
 
 
-@search.expansion_rule
+set_vertex = numba.njit(cache=True)(set_vertex)
+
+
 def lazy_theta_successors(
     current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
 ):
@@ -131,7 +143,9 @@ def lazy_theta_successors(
     return count
 
 
-@search.expansion_rule
+lazy_theta_successors = search.expansion_rule(lazy_theta_successors)
+
+
 def theta_successors(
     current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
 ):
@@ -155,6 +169,9 @@ def theta_successors(
                 out_cost[count] = costs[d]
             count += 1
     return count
+
+
+theta_successors = search.expansion_rule(theta_successors)
 
 
 class ThetaStar(ModifiedAStar):
