@@ -39,10 +39,13 @@ class GridSpec:
                 f"({extent[0]:g} x {extent[1]:g}); use at most {extent.min():g} m"
             )
         if shape[0] * shape[1] > MAX_CELLS:
+            # Rounded up to 3 significant digits, so that the advice is itself accepted.
             finest = math.sqrt(extent[0] * extent[1] / MAX_CELLS)
+            scale = 10.0 ** (2 - math.floor(math.log10(finest)))
+            finest = math.ceil(finest * scale) / scale
             raise GridplanInputError(
                 f"grid resolution {resolution} m gives {shape[0]} x {shape[1]} cells, more than "
-                f"{MAX_CELLS:,}; use a resolution of at least {finest:.3g} m"
+                f"{MAX_CELLS:,}; use a resolution of at least {finest:g} m"
             )
         return cls(low=low, high=high, resolution=resolution, shape=shape)
 
