@@ -224,7 +224,7 @@ class GridPlanner(ob.Planner):
     def _query(self) -> tuple[ob.State, ob.State]:
         """The start and goal states, both valid and in bounds."""
         goal = self.getProblemDefinition().getGoal()
-        if not hasattr(goal, "getState"):
+        if not isinstance(goal, ob.GoalState):  # GoalStates has a getState(index) too
             raise _Stop(
                 ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE,
                 "the goal must be a single goal state",
