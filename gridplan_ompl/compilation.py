@@ -3,7 +3,8 @@
 The compiled kernels (``cache=True``) are kept on disk by numba: beside the package's
 sources, in the user's cache folder where the install is read-only, or in
 ``NUMBA_CACHE_DIR`` when that is set. Only a process that finds no cached copy compiles,
-which takes seconds; ``report`` says so once in OMPL's log.
+which takes seconds; ``report`` says so once in OMPL's log, however many planners of the
+process compile kernels of their own afterwards.
 
 The kernels are compiled by calling numba on the defined function (``f = numba.njit()(f)``)
 rather than by decorating it: mutmut mutates only undecorated functions. The mutation run
@@ -28,6 +29,7 @@ class _CompileTimer(event.Listener):
         self.depth = 0
         self.started = 0.0
         self.seconds = 0.0
+        self.reported = False
 
     def on_start(self, event: event.Event) -> None:
         if self.depth == 0:
@@ -46,14 +48,7 @@ event.register("numba:compile", _timer)
 
 def cached_cfunc(signature: Any, function: Callable) -> Any:
     """``numba.cfunc(signature, cache=True)(function)``, its compile time noted when it was
-    not found in the cache (cfuncs compile outside numba's compile events).
-
-    Under NUMBA_DISABLE_JIT, ``function`` itself: numba then leaves the jitted kernels as
-    Python, which must call a rule as Python (a cfunc takes C pointers, not arrays); as a
-    staticmethod, so that a planner class holding it does not bind it. Mutation testing
-    runs that way (see ``[tool.mutmut]``)."""
-    if numba.config.DISABLE_JIT:  # type: ignore[attr-defined]  # set from the environment
-        return staticmethod(function)
+    not found in the cache (cfuncs compile outside numba's compile events)."""
     started = time.perf_counter()
     compiled = numba.cfunc(signature, cache=True)(function)
     if compiled.cache_hits == 0:
@@ -62,10 +57,10 @@ def cached_cfunc(signature: Any, function: Callable) -> Any:
 
 
 def report(log: Callable[[str], None]) -> None:
-    """Log the compile time since the last report, if there was any."""
-    if _timer.seconds > 0:
+    """Log the compile time so far, the first time there is any."""
+    if _timer.seconds > 0 and not _timer.reported:
         log(
             f"gridplan_ompl: compiled its numba kernels in {_timer.seconds:.1f} s (no cached "
             "copy found); numba keeps them on disk, so later processes load them at once"
         )
-        _timer.seconds = 0.0
+        _timer.reported = True
