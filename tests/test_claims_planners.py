@@ -73,7 +73,8 @@ def test_each_failing_query_gets_its_status_and_a_log_line(planner_class, capfd,
     for name, (start, goal, expected) in cases.items():
         capfd.readouterr()
         assert solve_between(ss, planner, start, goal) == expected, name
-        log = capfd.readouterr().err
+        captured = capfd.readouterr()  # OMPL prints INFO lines on stdout, the rest on stderr
+        log = captured.out + captured.err
         message = {
             INFEASIBLE: "no path found (reachable cells exhausted)",
             ob.PlannerStatus.INVALID_GOAL: "the goal is invalid or out of bounds",

@@ -36,10 +36,6 @@ def two_cell_jumps(
     return count
 
 
-# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
-two_cell_jumps = search.expansion_rule(two_cell_jumps)
-
-
 def frontier_cells(move_ok: np.ndarray) -> np.ndarray:
     """Cells where some move among the cells of their 3 x 3 neighbourhood is not allowed.
 
@@ -99,7 +95,7 @@ class JumpAStar(ModifiedAStar):
     the goal is reached exactly.
     """
 
-    expansion_rule = two_cell_jumps
+    expansion_rule = search.expansion_rule(two_cell_jumps)
     _frontier: tuple[SearchGraph, np.ndarray] | None = None
 
     def query_marks(self, graph: SearchGraph, start: int, goal: int) -> np.ndarray:

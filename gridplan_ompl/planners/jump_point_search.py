@@ -164,9 +164,6 @@ def jump_successors(
     return count
 
 
-jump_successors = search.expansion_rule(jump_successors)
-
-
 def irregular_cells(accepted: np.ndarray, move_ok: np.ndarray) -> np.ndarray:
     """(nx, ny) bool: cells within ``_RULE_REACH`` moves of a move whose presence differs
     from the plain grid's (every move between accepted cells, no corner cutting), e.g. a
@@ -241,7 +238,7 @@ class JumpPointSearch(ModifiedAStar):
     ``stats.expanded`` counts expanded jump points.
     """
 
-    expansion_rule = jump_successors
+    expansion_rule = search.expansion_rule(jump_successors)
     _irregular: tuple[SearchGraph, np.ndarray] | None = None
 
     def query_marks(self, graph: SearchGraph, start: int, goal: int) -> np.ndarray:

@@ -143,9 +143,6 @@ def lazy_theta_successors(
     return count
 
 
-lazy_theta_successors = search.expansion_rule(lazy_theta_successors)
-
-
 def theta_successors(
     current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
 ):
@@ -171,7 +168,8 @@ def theta_successors(
     return count
 
 
-theta_successors = search.expansion_rule(theta_successors)
+_LAZY_RULE = search.expansion_rule(lazy_theta_successors)
+_RULE = search.expansion_rule(theta_successors)
 
 
 class ThetaStar(ModifiedAStar):
@@ -221,7 +219,7 @@ class ThetaStar(ModifiedAStar):
     ) -> None:
         super().__init__(si, resolution=resolution, robot_radius=robot_radius, heuristic=heuristic)
         self.lazy = lazy
-        self.expansion_rule = lazy_theta_successors if lazy else theta_successors
+        self.expansion_rule = _LAZY_RULE if lazy else _RULE
         self.repaired_segments = 0
 
     def clear(self) -> None:
