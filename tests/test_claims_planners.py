@@ -100,19 +100,23 @@ def test_only_a_single_goal_state_is_understood(planner_class, capfd):
 
 
 def test_a_start_or_goal_whose_neighbouring_cells_are_all_refused_is_invalid(capfd):
-    """The cells around a valid state are all too close to a blocked cell for the robot."""
-    free = np.ones((9, 9), dtype=bool)
-    free[4, 4] = False
-    ss = array_setup(free, (0, 0), (8, 8))
+    """The cells around a valid state are all too close to a blocked cell for the robot.
+
+    The footprint refuses every cell within the robot radius (2.3) of the blocked cell
+    (6, 6) or of the grid's border: the 3 x 3 cells around ``near`` are all within
+    sqrt(5) of (6, 6); ``far``'s cell (2, 2) and (10, 2) are clear of both."""
+    free = np.ones((13, 13), dtype=bool)
+    free[6, 6] = False
+    ss = array_setup(free, (0, 0), (12, 12))
     si = ss.getSpaceInformation()
-    planner = ModifiedAStar(si, resolution=1.0, robot_radius=2.0)
-    far, near = (0.5, 8.5), (4.5, 3.5)  # near: next to the blocked cell
+    planner = ModifiedAStar(si, resolution=1.0, robot_radius=2.3)
+    far, near = (2.5, 2.5), (6.5, 5.5)  # near: next to the blocked cell
     capfd.readouterr()
     assert solve_between(ss, planner, near, far) == ob.PlannerStatus.INVALID_START
     assert "the start reaches no free grid cell" in capfd.readouterr().err
     assert solve_between(ss, planner, far, near) == ob.PlannerStatus.INVALID_GOAL
     assert "the goal reaches no free grid cell" in capfd.readouterr().err
-    assert solve_between(ss, planner, far, (8.5, 0.5)) == EXACT
+    assert solve_between(ss, planner, far, (10.5, 2.5)) == EXACT
 
 
 @pytest.mark.parametrize("planner_class", ALL_PLANNERS)
@@ -137,21 +141,22 @@ def test_a_stop_request_before_the_search_is_a_timeout_that_expands_nothing(plan
 
 
 def test_the_start_joins_its_own_cell_when_it_can_else_the_nearest_accepted_one():
-    free = np.ones((6, 6), dtype=bool)
-    free[2, 2] = False
-    ss = array_setup(free, (0, 0), (5, 5))
+    free = np.ones((8, 8), dtype=bool)
+    free[3, 3] = False
+    ss = array_setup(free, (0, 0), (7, 7))
     si = ss.getSpaceInformation()
-    goal = (5.5, 5.5)
+    goal = (6.5, 6.5)
     # On the border between cells (0, 0) and (1, 0), as near to either centre: its own,
     # the cell it lies in (the upper one), wins.
     planner = ModifiedAStar(si, resolution=1.0)
     assert solve_between(ss, planner, (1.0, 0.5), goal) == EXACT
     assert planner.last_path[1].tolist() == [1.5, 0.5]
-    # Cell (2, 1) touches the blocked cell: refused for a robot of one cell's radius, so
-    # the start in it joins the nearest accepted centre, (2, 0)'s.
+    # Cell (3, 2) touches the blocked cell: refused for a robot of one cell's radius, so
+    # the start in it joins the nearest accepted centre, (3, 1)'s (0.7 away; (2, 2)'s and
+    # (4, 2)'s, also accepted, are 1.04 away).
     planner = ModifiedAStar(si, resolution=1.0, robot_radius=1.0)
-    assert solve_between(ss, planner, (2.5, 1.2), goal) == EXACT
-    assert planner.last_path[1].tolist() == [2.5, 0.5]
+    assert solve_between(ss, planner, (3.5, 2.2), goal) == EXACT
+    assert planner.last_path[1].tolist() == [3.5, 1.5]
     assert ss.getSolutionPath().check()
 
 
@@ -164,7 +169,9 @@ def test_the_path_runs_start_cell_centres_goal_without_repeating_a_point(planner
     for start, goal in [((0.5, 0.5), (8.5, 6.5)), ((0.2, 0.7), (8.9, 6.1))]:
         assert solve_between(ss, planner, start, goal) == EXACT
         path = ss.getSolutionPath()
-        points = np.array([(path.getState(k)[0], path.getState(k)[1]) for k in range(len(path))])
+        points = np.array(
+            [(path.getState(k)[0], path.getState(k)[1]) for k in range(path.getStateCount())]
+        )
         np.testing.assert_array_equal(points, planner.last_path)
         assert points[0].tolist() == list(start) and points[-1].tolist() == list(goal)
         inner = points[1:-1] if start[0] != 0.5 else points[:-1]
@@ -306,6 +313,7 @@ def test_a_search_with_nothing_left_to_expand_says_so_and_reset_forgets_it():
 @pytest.mark.parametrize("seed", range(4))
 def test_frontier_cells_are_those_near_a_move_that_is_not_allowed(seed):
     free = random_free(seed, shape=(10, 9), blocked=0.15)
+    free[0, 0] = free[-1, -1] = True  # the query's ends
     ss = array_setup(free, (0, 0), (9, 8))
     planner = ModifiedAStar(ss.getSpaceInformation(), resolution=1.0)
     solve(ss, planner)
