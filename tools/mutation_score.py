@@ -2,8 +2,10 @@
 
 The equivalent mutants are in pyproject.toml, ``[tool.gridplan.equivalent-mutants]``, as
 ``"mutant name" = "why it cannot change behaviour"``. Run after ``mutmut run`` from the
-repository root: ``python tools/mutation_score.py``. Exits 1 when a survivor is neither
-killed nor listed, or a listed mutant no longer survives (so the list cannot rot).
+repository root: ``python tools/mutation_score.py [MODULE ...]``, the modules (dotted
+prefixes such as ``gridplan_ompl.grid``) the run covered, all by default. Prints the
+score per module and in all; exits 1 when a survivor is neither killed nor listed, or a
+listed mutant of a covered module no longer survives (so the list cannot rot).
 """
 
 from __future__ import annotations
@@ -18,32 +20,52 @@ from pathlib import Path
 KILLED = {"killed", "timeout", "segfault", "caught by type check"}
 
 
-def main() -> int:
+def main(modules: list[str]) -> int:
     config = tomllib.loads(Path("pyproject.toml").read_text())
-    equivalent = config["tool"]["gridplan"]["equivalent-mutants"]
     listing = subprocess.run(
         ["mutmut", "results", "--all", "true"], capture_output=True, text=True, check=True
     ).stdout
-    status = dict(
-        line.strip().rsplit(": ", 1) for line in listing.splitlines() if "__mutmut_" in line
-    )
-    counts = Counter(status.values())
-    killed = sum(counts[name] for name in KILLED)
-    listed_survivors = [name for name in equivalent if status.get(name) == "survived"]
-    stale = sorted(set(equivalent) - set(listed_survivors))
+    status = {
+        name: state
+        for name, state in (
+            line.strip().rsplit(": ", 1) for line in listing.splitlines() if "__mutmut_" in line
+        )
+        if not modules or any(name.startswith(module + ".") for module in modules)
+    }
+    equivalent = {
+        name: why
+        for name, why in config["tool"]["gridplan"]["equivalent-mutants"].items()
+        if not modules or any(name.startswith(module + ".") for module in modules)
+    }
+    by_module: dict[str, Counter[str]] = {}
+    for name, state in status.items():
+        module = name.split(".x")[0]  # mutmut names a mutant module.x<function>__mutmut_<n>
+        if state == "survived" and name in equivalent:
+            state = "equivalent"
+        by_module.setdefault(module, Counter())[state] += 1
+    for module, counts in sorted(by_module.items()):
+        print(f"{module}: {_score(counts)}")
+    print(f"all: {_score(sum(by_module.values(), Counter()))}")
+    stale = sorted(name for name in equivalent if status.get(name) != "survived")
     unexplained = sorted(
-        name for name, state in status.items() if state == "survived" and name not in equivalent
+        name
+        for name, state in status.items()
+        if state in ("survived", "no tests") and name not in equivalent
     )
-    scored = len(status) - len(listed_survivors) - counts["not checked"]
-    print(f"mutants: {len(status)}; " + ", ".join(f"{k}: {v}" for k, v in sorted(counts.items())))
-    print(f"equivalent (listed): {len(listed_survivors)}")
-    print(f"score: {killed} / {scored} = {killed / max(scored, 1):.1%} of the non-equivalent")
     for name in stale:
         print(f"listed as equivalent but {status.get(name, 'absent')}: {name}")
     for name in unexplained:
-        print(f"survived, not listed: {name}")
+        print(f"{status[name]}, not listed: {name}")
     return 1 if stale or unexplained else 0
 
 
+def _score(counts: Counter[str]) -> str:
+    """killed / scored (the mutants run, less the equivalent ones) and the other counts."""
+    killed = sum(counts[name] for name in KILLED)
+    scored = sum(counts.values()) - counts["equivalent"] - counts["not checked"]
+    others = ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()) if k not in KILLED)
+    return f"{killed} / {scored} killed ({killed / max(scored, 1):.1%}); {others or 'no other'}"
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))
