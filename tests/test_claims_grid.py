@@ -188,6 +188,23 @@ def test_footprint_radius_a_rounding_error_short_of_whole_cells_reaches_them():
         assert (footprint_accepted(valid, 0.15 / 0.05) != footprint_accepted(valid, 2.9)).any()
 
 
+def test_footprint_disc_is_closed_up_to_its_tolerance_of_1e_9_square_cells():
+    """A radius whose square falls short of 2 by exactly the tolerance still reaches the
+    diagonal cells, as sqrt(2) does; one a float step shorter does not."""
+    radius = math.sqrt(2.0 - 1e-9)
+    while radius * radius + 1e-9 < 2.0:
+        radius = math.nextafter(radius, 2.0)
+    while radius * radius + 1e-9 > 2.0:
+        radius = math.nextafter(radius, 0.0)
+    assert radius * radius + 1e-9 == 2.0
+    shorter = math.nextafter(radius, 0.0)
+    for valid in random_masks(3, shape=(9, 9), density=0.9):
+        reached = footprint_accepted(valid, math.sqrt(2.0))
+        assert (footprint_accepted(valid, radius) == reached).all()
+        assert (footprint_accepted(valid, shorter) == footprint_accepted(valid, 1.0)).all()
+        assert (reached != footprint_accepted(valid, 1.0)).any()
+
+
 def test_moves_between_keeps_the_valid_moves_from_and_to_accepted_cells():
     accepted, *moves = random_masks(9, density=0.7)
     move_valid = np.array(moves[:8])
