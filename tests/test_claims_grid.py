@@ -271,6 +271,28 @@ def disc_space_information(checker_class) -> ob.SpaceInformation:
     return si
 
 
+def test_free_radii_that_just_meet_do_not_certify_a_move():
+    """Free radii are open: two that add up to exactly the move's length leave the point
+    where they meet, here a point obstacle halfway between the two centres, to check."""
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0.0)
+    bounds.setHigh(0, 2.0)
+    bounds.setHigh(1, 1.0)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    si.setStateValidityChecker(RadiiDiscChecker(si, [(1.0, 0.5, 0.0)]))
+    si.setStateValidityCheckingResolution(0.045)  # 10 segments: the halfway state is one
+    si.setup()
+    spec = GridSpec.from_space(space, 1.0)
+    a, b = si.allocState(), si.allocState()
+    (a[0], a[1]), (b[0], b[1]) = spec.centre(0, 0), spec.centre(1, 0)
+    assert si.isValid(a) and si.isValid(b) and not si.checkMotion(a, b)
+    validity = compute_grid_validity(si, spec, lambda: False)
+    assert not validity.move_valid[0, 0, 0] and not validity.move_valid[2, 1, 0]
+    assert (validity.certified_moves, validity.checked_moves) == (0, 1)
+
+
 @pytest.mark.parametrize("checker_class", [DiscChecker, RadiiDiscChecker])
 def test_grid_validity_is_is_valid_per_cell_and_check_motion_per_move(checker_class):
     si = disc_space_information(checker_class)
