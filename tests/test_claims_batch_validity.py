@@ -92,6 +92,9 @@ def test_the_one_by_one_path_polls_a_stop_request_every_states_per_poll_states()
         # Polled before the first state, then after each STATES_PER_POLL states.
         assert asked == [k * STATES_PER_POLL for k in range(polls)]
         assert checker.calls == (polls - 1) * STATES_PER_POLL
+    # A checker without radii has its free radii from these states: stopped alike.
+    si, checker = disc_space(CountingChecker)
+    assert free_radii(si, points, lambda: True) is None and checker.calls == 0
 
 
 def test_batch_motions_are_asked_in_ompls_whole_segments_and_equal_check_motion():
