@@ -102,8 +102,11 @@ def test_too_many_cells_are_refused_with_a_resolution_that_is_accepted():
 
 @pytest.mark.parametrize("resolution", [0.0, -0.1, math.inf, math.nan])
 def test_a_resolution_that_is_not_a_positive_number_is_refused(resolution):
-    with pytest.raises(GridplanInputError, match="grid resolution"):
+    with pytest.raises(GridplanInputError) as refused:
         GridSpec.from_bounds((0, 0), (1, 1), resolution)
+    assert (
+        str(refused.value) == f"grid resolution (m) must be a finite number > 0, got {resolution!r}"
+    )
 
 
 def test_only_a_2d_space_has_a_grid():
