@@ -96,8 +96,11 @@ def test_too_many_cells_are_refused_with_a_resolution_that_is_accepted():
         GridSpec.from_bounds((0, 0), (2 * side, side), 0.01)
     assert "gives 10000 x 5000 cells" in str(error.value)
     suggested = float(str(error.value).rsplit("at least ", 1)[1].split(" m")[0])
-    assert suggested == pytest.approx(0.01 * math.sqrt(2), rel=1e-2)
+    # The finest accepted resolution, 0.01 sqrt(2) = 0.014142..., rounded up to 3 digits.
+    assert suggested == 0.0142
     assert GridSpec.from_bounds((0, 0), (2 * side, side), suggested).cell_count <= MAX_CELLS
+    with pytest.raises(GridplanInputError, match=r"at least 2\.24 m$"):  # sqrt(5) = 2.236...
+        GridSpec.from_bounds((0, 0), (500 * side, 100 * side), 1.0)
 
 
 @pytest.mark.parametrize("resolution", [0.0, -0.1, math.inf, math.nan])
