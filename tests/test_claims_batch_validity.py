@@ -38,11 +38,13 @@ class CountingChecker(ob.StateValidityChecker):
 
 class SegmentChecker(CountingChecker):
     """Also a batch motion checker that checks each motion's interior states one by one,
-    at the fractions k / segments, k = 1 .. segments - 1, as OMPL's validator does."""
+    at the fractions k / segments, k = 1 .. segments - 1, as OMPL's validator does; counts
+    the motions it is asked about too."""
 
     def interior_motions_valid(
         self, starts: np.ndarray, ends: np.ndarray, segments: int
     ) -> np.ndarray:
+        self.calls += len(starts)
         return np.array(
             [
                 all(in_no_disc(*(a + (b - a) * k / segments)) for k in range(1, segments))
@@ -112,3 +114,43 @@ def test_batch_motions_are_asked_in_ompls_whole_segments_and_equal_check_motion(
     got = motions_valid(si, starts, ends)
     assert got.dtype == np.bool_ and (~got).any() and got.any()
     np.testing.assert_array_equal(got, expected)
+
+
+def check_motions(si: ob.SpaceInformation, starts: np.ndarray, ends: np.ndarray) -> list[bool]:
+    a, b = si.allocState(), si.allocState()
+    answers = []
+    for start, end in zip(starts.tolist(), ends.tolist(), strict=True):
+        a[0], a[1] = start
+        b[0], b[1] = end
+        answers.append(si.checkMotion(a, b))
+    return answers
+
+
+def test_motions_one_by_one_are_check_motion_as_a_bool_array():
+    si, _ = disc_space(CountingChecker)
+    points = np.random.default_rng(4).uniform(-8, 8, (300, 2))
+    valid = points[one_by_one(si, points)]
+    got = motions_valid(si, valid[:-1], valid[1:])
+    assert got.dtype == np.bool_ and got.any() and (~got).any()
+    np.testing.assert_array_equal(got, check_motions(si, valid[:-1], valid[1:]))
+
+
+def test_motions_are_stopped_between_polls_one_by_one_and_before_each_batch():
+    starts = np.tile([(-7.0, 7.0)], (3 * STATES_PER_POLL, 1))
+    ends = np.tile([(7.0, 7.0)], (3 * STATES_PER_POLL, 1))
+    si, checker = disc_space(CountingChecker)
+    check_motions(si, starts[:1], ends[:1])
+    per_motion, checker.calls = checker.calls, 0  # states checkMotion asks about one motion
+    for polls in (1, 2, 3):
+        asked = []
+
+        def stop_at_poll(asked=asked, polls=polls, checker=checker):
+            asked.append(checker.calls)
+            return len(asked) == polls
+
+        checker.calls = 0
+        assert motions_valid(si, starts, ends, stop_at_poll) is None
+        assert asked == [k * STATES_PER_POLL * per_motion for k in range(polls)]
+    si, checker = disc_space(SegmentChecker)
+    assert motions_valid(si, starts, ends, lambda: True) is None and checker.calls == 0
+    assert motions_valid(si, starts, ends).all()
