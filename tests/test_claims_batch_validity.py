@@ -6,8 +6,10 @@ is polled every ``STATES_PER_POLL`` states of the one-by-one path."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from ompl import base as ob
 
+from gridplan_ompl import GridplanInputError
 from gridplan_ompl.batch_validity import (
     STATES_PER_POLL,
     free_radii,
@@ -154,3 +156,28 @@ def test_motions_are_stopped_between_polls_one_by_one_and_before_each_batch():
     si, checker = disc_space(SegmentChecker)
     assert motions_valid(si, starts, ends, lambda: True) is None and checker.calls == 0
     assert motions_valid(si, starts, ends).all()
+
+
+class ShortAnswersChecker(SegmentChecker):
+    """A batch checker whose every answer is one short."""
+
+    def are_valid(self, points: np.ndarray) -> np.ndarray:
+        return np.ones(len(points) - 1, dtype=bool)
+
+    def interior_motions_valid(self, starts, ends, segments: int) -> np.ndarray:
+        return np.ones(len(starts) - 1, dtype=bool)
+
+
+def test_a_batch_answer_of_the_wrong_length_is_an_error_naming_the_method():
+    si, _ = disc_space(ShortAnswersChecker)
+    points = np.zeros((3, 2))
+    expected = (
+        "the validity checker's {} returned shape (2,) for 3 queries; "
+        "it must return one bool per query"
+    )
+    with pytest.raises(GridplanInputError) as refused:
+        states_valid(si, points)
+    assert str(refused.value) == expected.format("are_valid")
+    with pytest.raises(GridplanInputError) as refused:
+        motions_valid(si, points, points + 1.0)
+    assert str(refused.value) == expected.format("interior_motions_valid")
