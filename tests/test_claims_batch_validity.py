@@ -72,6 +72,16 @@ def one_by_one(si: ob.SpaceInformation, points: np.ndarray) -> list[bool]:
     return answers
 
 
+def check_motions(si: ob.SpaceInformation, starts: np.ndarray, ends: np.ndarray) -> list[bool]:
+    a, b = si.allocState(), si.allocState()
+    answers = []
+    for start, end in zip(starts.tolist(), ends.tolist(), strict=True):
+        a[0], a[1] = start
+        b[0], b[1] = end
+        answers.append(si.checkMotion(a, b))
+    return answers
+
+
 def test_states_one_by_one_are_is_valid_as_a_bool_array():
     si, _ = disc_space(CountingChecker)
     points = np.random.default_rng(1).uniform(-8, 8, (300, 2))
@@ -107,25 +117,9 @@ def test_batch_motions_are_asked_in_ompls_whole_segments_and_equal_check_motion(
     points = rng.uniform(-8, 8, (400, 2))
     valid = points[one_by_one(si, points)]
     starts, ends = valid[:-1], valid[1:]
-    a, b = si.allocState(), si.allocState()
-    expected = []
-    for start, end in zip(starts.tolist(), ends.tolist(), strict=True):
-        a[0], a[1] = start
-        b[0], b[1] = end
-        expected.append(si.checkMotion(a, b))
     got = motions_valid(si, starts, ends)
     assert got.dtype == np.bool_ and (~got).any() and got.any()
-    np.testing.assert_array_equal(got, expected)
-
-
-def check_motions(si: ob.SpaceInformation, starts: np.ndarray, ends: np.ndarray) -> list[bool]:
-    a, b = si.allocState(), si.allocState()
-    answers = []
-    for start, end in zip(starts.tolist(), ends.tolist(), strict=True):
-        a[0], a[1] = start
-        b[0], b[1] = end
-        answers.append(si.checkMotion(a, b))
-    return answers
+    np.testing.assert_array_equal(got, check_motions(si, starts, ends))
 
 
 def test_motions_one_by_one_are_check_motion_as_a_bool_array():
