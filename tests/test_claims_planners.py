@@ -15,7 +15,14 @@ import pytest
 from ompl import base as ob
 from ompl import util as ou
 
-from gridplan_ompl import GridAStar, JumpAStar, JumpPointSearch, ModifiedAStar, ThetaStar
+from gridplan_ompl import (
+    GridAStar,
+    GridplanInputError,
+    JumpAStar,
+    JumpPointSearch,
+    ModifiedAStar,
+    ThetaStar,
+)
 from gridplan_ompl.grid.directions import DIRECTIONS, MOVE_COSTS, node_offsets
 from gridplan_ompl.planners import search
 from gridplan_ompl.planners.jump_astar import frontier_cells, key_cells
@@ -117,6 +124,32 @@ def test_a_start_or_goal_whose_neighbouring_cells_are_all_refused_is_invalid(cap
     assert solve_between(ss, planner, far, near) == ob.PlannerStatus.INVALID_GOAL
     assert "the goal reaches no free grid cell" in capfd.readouterr().err
     assert solve_between(ss, planner, far, (10.5, 2.5)) == EXACT
+
+
+def test_the_robot_radius_is_in_metres_at_any_resolution():
+    """At 0.5 m cells a 1 m radius reaches 2 cells: a cell is accepted when every cell
+    whose centre is within 1 m of its centre is free (cells beyond the grid are not)."""
+    free = random_free(3, shape=(12, 10), blocked=0.05)
+    free[0, 0] = free[-1, -1] = True  # the query's ends
+    ss = array_setup(free, (0, 0), (11, 9))
+    si = ss.getSpaceInformation()
+    planner = ModifiedAStar(si, resolution=0.5, robot_radius=1.0)
+    solve(ss, planner)
+    graph = planner.search_graph()
+    valid, spec = graph.validity.cell_valid, graph.spec
+    nx, ny = spec.shape
+    for i, j in np.ndindex(nx, ny):
+        near = [
+            (a, b)
+            for a, b in itertools.product(range(i - 2, i + 3), range(j - 2, j + 3))
+            if math.dist(spec.centre(i, j), spec.centre(a, b)) <= 1.0
+        ]
+        expected = all(0 <= a < nx and 0 <= b < ny and valid[a, b] for a, b in near)
+        assert graph.accepted[i, j] == expected, (i, j)
+    assert graph.accepted.any() and not graph.accepted[valid].all()
+    with pytest.raises(GridplanInputError) as refused:
+        ModifiedAStar(si, robot_radius=-1.0)
+    assert str(refused.value) == "robot_radius (m) must be a finite number >= 0, got -1.0"
 
 
 @pytest.mark.parametrize("planner_class", ALL_PLANNERS)
