@@ -11,7 +11,6 @@ from .base import SearchGraph
 from .modified_astar import ModifiedAStar
 
 
-@search.expansion_rule
 def two_cell_jumps(
     current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
 ):
@@ -96,7 +95,7 @@ class JumpAStar(ModifiedAStar):
     the goal is reached exactly.
     """
 
-    expansion_rule = two_cell_jumps
+    expansion_rule = search.expansion_rule(two_cell_jumps)
     _frontier: tuple[SearchGraph, np.ndarray] | None = None
 
     def query_marks(self, graph: SearchGraph, start: int, goal: int) -> np.ndarray:

@@ -93,7 +93,7 @@ class ExpansionRule(types.WrapperAddressProtocol):
     """An expansion rule: ``function`` as a numba cfunc of signature EXPANSION_RULE,
     compiled (or loaded from numba's cache) when the search first calls it, so that
     importing the planners compiles and loads nothing. Numba passes it to the search as
-    it passes a cfunc (its wrapper address protocol)."""
+    it passes a cfunc (its wrapper address protocol); Python calls it as ``function``."""
 
     def __init__(self, function: Callable) -> None:
         self.function = function
@@ -108,6 +108,10 @@ class ExpansionRule(types.WrapperAddressProtocol):
 
     def signature(self) -> Any:
         return EXPANSION_RULE
+
+    def __call__(self, *arguments: Any) -> int:
+        # Only under NUMBA_DISABLE_JIT (the mutation run), where the search runs as Python.
+        return self.function(*arguments)
 
 
 def expansion_rule(function: Callable) -> ExpansionRule:
@@ -163,7 +167,6 @@ class SearchState:
         self.counters[HEAP_SIZE] = self.counters[GENERATIONS] = self.counters[EXPANDED] = 0
 
 
-@numba.njit(inline="always")
 def _heuristic(node, ny, goal_i, goal_j, kind):
     di = abs(node // ny - goal_i)
     dj = abs(node % ny - goal_j)
@@ -174,7 +177,9 @@ def _heuristic(node, ny, goal_i, goal_j, kind):
     return (di + dj) / 2.0
 
 
-@numba.njit(inline="always")
+_heuristic = numba.njit(inline="always")(_heuristic)
+
+
 def _before(f, h, seq, key, slot):
     """Does key (f, h, seq) come before the key in heap ``slot``? f values within _F_TIE
     are equal (they are finite). Bitwise, not short-circuit: no branch to mispredict."""
@@ -184,14 +189,18 @@ def _before(f, h, seq, key, slot):
     return (difference < -_F_TIE) | ((difference <= _F_TIE) & later)
 
 
-@numba.njit(inline="always")
+_before = numba.njit(inline="always")(_before)
+
+
 def _put(heap_node, position, key, slot, node, f, h, seq):
     heap_node[_u(slot)] = node
     position[_u(node)] = slot
     key[_u(slot), _F], key[_u(slot), _H], key[_u(slot), _SEQ] = f, h, seq
 
 
-@numba.njit(inline="always")
+_put = numba.njit(inline="always")(_put)
+
+
 def _move(heap_node, position, key, slot, source):
     """Copy the node in heap slot ``source`` into ``slot``."""
     _put(
@@ -200,7 +209,9 @@ def _move(heap_node, position, key, slot, source):
     )  # fmt: skip
 
 
-@numba.njit(inline="always")
+_move = numba.njit(inline="always")(_move)
+
+
 def _sift_up(heap_node, position, key, slot, node, f, h, seq):
     """Put ``node`` with key (f, h, seq) at ``slot`` or above it (hole sifting: one write
     per level)."""
@@ -213,7 +224,9 @@ def _sift_up(heap_node, position, key, slot, node, f, h, seq):
     _put(heap_node, position, key, slot, node, f, h, seq)
 
 
-@numba.njit(inline="always")
+_sift_up = numba.njit(inline="always")(_sift_up)
+
+
 def _sift_down(heap_node, position, key, size):
     """Put the node in heap slot ``size`` (just past the heap's end) at the root or below."""
     node = heap_node[_u(size)]
@@ -235,7 +248,9 @@ def _sift_down(heap_node, position, key, size):
     _put(heap_node, position, key, slot, node, f, h, seq)
 
 
-@numba.njit(cache=True)
+_sift_down = numba.njit(inline="always")(_sift_down)
+
+
 def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, budget, state):
     """Expand up to ``budget`` nodes with expansion rule ``rule`` (SINGLE_STEPS or a
     compiled rule); return RUNNING, FOUND or EXHAUSTED.
@@ -316,7 +331,9 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
     return outcome
 
 
-@numba.njit(cache=True)
+search_kernel = numba.njit(cache=True)(search_kernel)
+
+
 def trace_path(parent, goal):
     """Nodes from the start (its own parent) to ``goal``, following ``parent``."""
     length = 1
@@ -330,3 +347,6 @@ def trace_path(parent, goal):
         nodes[k] = node
         node = parent[node]
     return nodes
+
+
+trace_path = numba.njit(cache=True)(trace_path)
