@@ -24,6 +24,7 @@ from gridplan_ompl import (
     ThetaStar,
 )
 from gridplan_ompl.grid.directions import DIRECTIONS, MOVE_COSTS, node_offsets
+from gridplan_ompl.grid.moves import neighbour
 from gridplan_ompl.planners import search
 from gridplan_ompl.planners.jump_astar import frontier_cells, key_cells
 from gridplan_ompl.planners.jump_point_search import cells_between, irregular_cells
@@ -343,6 +344,22 @@ def test_a_search_with_nothing_left_to_expand_says_so_and_reset_forgets_it():
 # --- JumpAStar's key cells ----------------------------------------------------------------
 
 
+def frontier_by_loops(move_ok: np.ndarray) -> np.ndarray:
+    """Cells around which some move between two cells of their 3 x 3 block (the grid's
+    outside counting as cells no move reaches) is not allowed, cell by cell."""
+    _, nx, ny = move_ok.shape
+    frontier = np.zeros((nx, ny), dtype=bool)
+    for i, j in np.ndindex(nx, ny):
+        block = [(i + a, j + b) for a, b in itertools.product((-1, 0, 1), repeat=2)]
+        every_move_allowed = True
+        for (a, b), (d, (di, dj)) in itertools.product(block, enumerate(DIRECTIONS.tolist())):
+            if (a + di, b + dj) in block:
+                inside = 0 <= a < nx and 0 <= b < ny
+                every_move_allowed &= inside and bool(move_ok[d, a, b])
+        frontier[i, j] = not every_move_allowed
+    return frontier
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_frontier_cells_are_those_near_a_move_that_is_not_allowed(seed):
     free = random_free(seed, shape=(10, 9), blocked=0.15)
@@ -351,15 +368,22 @@ def test_frontier_cells_are_those_near_a_move_that_is_not_allowed(seed):
     planner = ModifiedAStar(ss.getSpaceInformation(), resolution=1.0)
     solve(ss, planner)
     move_ok = planner.search_graph().move_ok.reshape(8, 10, 9)
-    frontier = frontier_cells(move_ok)
-    for i, j in np.ndindex(10, 9):
-        block = [(i + a, j + b) for a, b in itertools.product((-1, 0, 1), repeat=2)]
-        every_move_allowed = True
-        for (a, b), (d, (di, dj)) in itertools.product(block, enumerate(DIRECTIONS.tolist())):
-            if (a + di, b + dj) in block:
-                inside = 0 <= a < 10 and 0 <= b < 9
-                every_move_allowed &= inside and bool(move_ok[d, a, b])
-        assert frontier[i, j] == (not every_move_allowed), (i, j)
+    np.testing.assert_array_equal(frontier_cells(move_ok), frontier_by_loops(move_ok))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_single_refused_move_between_free_cells_makes_its_block_frontier(seed):
+    # A motion check can refuse a move between two accepted cells (a thin obstacle between
+    # their centres): every block holding both its ends is frontier, whichever row it is in.
+    rng = np.random.default_rng(seed)
+    move_ok = np.ones((8, 12, 11), dtype=bool)
+    for d, (di, dj) in enumerate(DIRECTIONS.tolist()):  # no move leaves the grid
+        move_ok[d] &= neighbour(np.ones((12, 11), dtype=bool), di, dj)
+    for _ in range(2):
+        d = int(rng.integers(8))
+        i, j = int(rng.integers(2, 10)), int(rng.integers(2, 9))
+        move_ok[d, i, j] = False
+    np.testing.assert_array_equal(frontier_cells(move_ok), frontier_by_loops(move_ok))
 
 
 def test_key_cells_are_the_start_lattice_the_frontier_and_the_goal():
