@@ -95,6 +95,13 @@ def test_a_checker_that_cannot_be_weakly_referenced_gets_a_grid_per_planner():
         grids.append(planner.search_graph().validity)
     assert grids[0] is grids[2] and grids[0] is not grids[1]
     assert grids[0].cell_valid.all()
+    # Another checker of that kind, set on the same setup: the planner's grids were the old
+    # checker's, so it computes new ones.
+    ss.setStateValidityChecker(ob.AllValidStateValidityChecker(si))
+    ss.clear()
+    ss.setPlanner(first)
+    assert ss.solve(5.0).getStatus() == EXACT
+    assert first.search_graph().validity is not grids[0]
 
 
 @pytest.mark.parametrize("planner_class", [GridAStar, ModifiedAStar, JumpAStar])
