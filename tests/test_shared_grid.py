@@ -18,6 +18,7 @@ from ompl import geometric as og
 
 from gridplan_ompl import make_setup
 from gridplan_ompl.planners import GridAStar, JumpAStar, ModifiedAStar
+from gridplan_ompl.planners.shared import SharedGrid
 
 from .gridworld import array_setup, set_query
 
@@ -161,3 +162,20 @@ def test_a_process_that_compiles_the_kernels_says_so_once(tmp_path):
     counts = [(out.stdout + out.stderr).count("compiled its numba kernels") for out in outputs]
     assert counts == [1, 0]
     assert any(tmp_path.iterdir())  # numba wrote its cache where it was told
+
+
+def test_search_arrays_given_back_are_lent_again_reset_and_one_set_is_kept():
+    ss = array_setup(np.ones((6, 5), dtype=bool), (0, 0), (5, 4))
+    planner = GridAStar(ss.getSpaceInformation(), resolution=1.0)
+    ss.setPlanner(planner)
+    assert ss.solve(5.0).getStatus() == ob.PlannerStatus.EXACT_SOLUTION
+    grid = SharedGrid(planner.search_graph().validity)
+    first, second = grid.borrow_search(), grid.borrow_search()
+    assert first is not second
+    first.counters[:] = 7
+    grid.return_search(first)
+    grid.return_search(second)
+    assert grid.idle_searches == [first]  # one idle set is enough
+    again = grid.borrow_search()
+    assert again is first and again.expanded == 0 and again.generated == 0
+    assert grid.borrow_search() is not first
