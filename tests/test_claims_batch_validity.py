@@ -175,3 +175,19 @@ def test_a_batch_answer_of_the_wrong_length_is_an_error_naming_the_method():
     with pytest.raises(GridplanInputError) as refused:
         motions_valid(si, points, points + 1.0)
     assert str(refused.value) == expected.format("interior_motions_valid")
+
+
+def test_a_checker_class_first_seen_is_asked_by_the_query_it_offers():
+    # A class made here is one that no earlier call has seen: which queries it offers is
+    # decided on this first call, and the batch query is used from the start.
+    class BatchChecker(CountingChecker):
+        def are_valid(self, points: np.ndarray) -> np.ndarray:
+            self.batches = getattr(self, "batches", 0) + 1
+            return np.array([in_no_disc(x, y) for x, y in points])
+
+    si, checker = disc_space(BatchChecker)
+    points = np.random.default_rng(5).uniform(-6, 6, (50, 2))
+    expected = [in_no_disc(x, y) for x, y in points]
+    for _ in range(2):
+        assert states_valid(si, points).tolist() == expected
+    assert checker.batches == 2 and checker.calls == 0
