@@ -92,3 +92,13 @@ def test_a_cache_folder_that_cannot_be_written_only_costs_time(tmp_path, monkeyp
     path = copy_of_the_robot(tmp_path)
     assert load_robot(path).radius == pytest.approx(0.177)
     assert load_robot(path).radius == pytest.approx(0.177)
+
+
+def test_a_cache_file_that_cannot_be_replaced_leaves_no_half_written_file(cache, tmp_path):
+    path = copy_of_the_robot(tmp_path)
+    load_robot(path)
+    (kept,) = kept_files(cache)
+    kept.unlink()
+    (kept / "in the way").mkdir(parents=True)  # a folder where the file goes: replace fails
+    assert load_robot(path).radius == pytest.approx(0.177)
+    assert sorted(p.name for p in (cache / "robots").iterdir()) == [kept.name]
