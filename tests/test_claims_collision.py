@@ -1,0 +1,216 @@
+"""The collision model's claims on solids the lab does not have: sloped faces crossing the
+robot's height band, horizontal faces inside it, solids above and below it.
+
+The lab is made of boxes: every face in its band is vertical, so the clipping of sloped
+and horizontal triangles to the band is not exercised there. Here each claim is checked
+against references built in the test: python-fcl's own collision and distance queries
+of the robot cylinder against the mesh, and an exact inside test of the convex solids
+(every face plane has the point behind it).
+"""
+
+from __future__ import annotations
+
+import fcl
+import numpy as np
+import pytest
+import trimesh
+
+from gridplan_ompl.collision import CollisionModel
+
+# Rotations (degrees about x, y) and places of the solids; each is the convex hull of
+# its corners, far enough from the others that the robot never touches two at once.
+TILTED_BOX = trimesh.creation.box((0.6, 0.4, 0.5))
+TILTED_BOX.apply_transform(trimesh.transformations.euler_matrix(np.radians(35), np.radians(20), 0))
+TILTED_BOX.apply_translation((0.0, 0.0, 0.2))
+# Apex above the band, base below the floor: three sloped faces cross both band ends.
+TETRAHEDRON = trimesh.convex.convex_hull(
+    [(1.2, -0.3, -0.1), (1.8, -0.2, -0.1), (1.5, 0.4, -0.1), (1.45, 0.0, 0.7)]
+)
+PLATE_IN_BAND = trimesh.creation.box(
+    (0.5, 0.3, 0.05), trimesh.transformations.translation_matrix((3.0, 0.0, 0.175))
+)
+BOX_ACROSS_THE_TOP = trimesh.creation.box(
+    (0.4, 0.4, 0.3), trimesh.transformations.translation_matrix((0.0, 1.6, 0.45))
+)
+MAT_BELOW_THE_BAND = trimesh.creation.box(
+    (0.6, 0.6, 0.01), trimesh.transformations.translation_matrix((1.5, 1.6, 0.0))
+)
+RANDOM_HULL = trimesh.convex.convex_hull(
+    np.random.default_rng(5).uniform((2.7, 1.3, -0.1), (3.3, 1.9, 0.6), size=(12, 3))
+)
+SOLIDS = [
+    TILTED_BOX,
+    TETRAHEDRON,
+    PLATE_IN_BAND,
+    BOX_ACROSS_THE_TOP,
+    MAT_BELOW_THE_BAND,
+    RANDOM_HULL,
+]
+
+
+@pytest.fixture(scope="module")
+def scene():
+    mesh = trimesh.util.concatenate(SOLIDS)
+    assert all(solid.is_watertight and solid.is_convex for solid in SOLIDS)
+    return mesh
+
+
+@pytest.fixture(scope="module")
+def model(scene, turtlebot):
+    return CollisionModel(scene, turtlebot)
+
+
+class FclReference:
+    """The robot cylinder over its height band against the scene, in python-fcl alone."""
+
+    def __init__(self, mesh: trimesh.Trimesh, radius: float, band: tuple[float, float]):
+        bvh = fcl.BVHModel()
+        bvh.beginModel(len(mesh.vertices), len(mesh.faces))
+        bvh.addSubModel(mesh.vertices.astype(float), mesh.faces.astype(np.int32))
+        bvh.endModel()
+        self.scene = fcl.CollisionObject(bvh, fcl.Transform())
+        self.robot = fcl.CollisionObject(fcl.Cylinder(radius, band[1] - band[0]))
+        self.z = (band[0] + band[1]) / 2
+
+    def _at(self, x: float, y: float) -> None:
+        self.robot.setTranslation(np.array([x, y, self.z]))
+
+    def touches(self, x: float, y: float) -> bool:
+        self._at(x, y)
+        return (
+            fcl.collide(self.robot, self.scene, fcl.CollisionRequest(), fcl.CollisionResult()) > 0
+        )
+
+    def distance(self, x: float, y: float) -> float:
+        self._at(x, y)
+        return fcl.distance(self.robot, self.scene, fcl.DistanceRequest(), fcl.DistanceResult())
+
+
+def inside_a_solid(x: float, y: float, z: float) -> bool:
+    point = np.array([x, y, z])
+    return any(
+        (np.einsum("fi,fi->f", solid.face_normals, point - solid.triangles[:, 0]) < 0).all()
+        for solid in SOLIDS
+    )
+
+
+@pytest.fixture(scope="module")
+def reference(scene, turtlebot):
+    return FclReference(scene, turtlebot.radius, (turtlebot.ground_clearance, turtlebot.height))
+
+
+@pytest.fixture(scope="module")
+def points(scene):
+    rng = np.random.default_rng(21)
+    low, high = scene.bounds[0, :2] - 0.4, scene.bounds[1, :2] + 0.4
+    return rng.uniform(low, high, size=(3000, 2))
+
+
+def test_validity_is_fcl_contact_or_containment_of_the_centre(model, reference, points):
+    expected = [
+        not reference.touches(x, y) and not inside_a_solid(x, y, reference.z)
+        for x, y in points.tolist()
+    ]
+    # Both answers occur, and each kind of solid decides some of them.
+    assert 0.1 < np.mean(expected) < 0.9
+    np.testing.assert_array_equal(model.are_valid(points), expected)
+    np.testing.assert_array_equal([model.is_valid(x, y) for x, y in points.tolist()], expected)
+
+
+def horizontal_gaps(
+    mesh: trimesh.Trimesh, points: np.ndarray, band: tuple[float, float]
+) -> tuple[np.ndarray, np.ndarray]:
+    """(N,) distance on the floor from each point to the mesh's part within the heights
+    ``band`` (trimesh slices it), and (N, 2) the nearest point of that part."""
+    vertices, faces = mesh.vertices, mesh.faces
+    for normal, height in (((0, 0, 1), band[0]), ((0, 0, -1), band[1])):
+        vertices, faces, _ = trimesh.intersections.slice_faces_plane(
+            vertices, faces, np.array(normal, dtype=float), np.array((0, 0, height))
+        )
+    corners = vertices[faces][:, :, :2]  # (T, 3, 2); a vertical face is a flat triangle
+    best = np.full(len(points), np.inf)
+    nearest = np.zeros_like(points)
+    sides = []
+    for k in range(3):
+        a, b = corners[None, :, k], corners[None, :, (k + 1) % 3]
+        edge, offset = b - a, points[:, None] - a
+        t = np.clip(
+            np.einsum("pti,pti->pt", offset, np.broadcast_to(edge, offset.shape))
+            / np.maximum(np.einsum("pti,pti->pt", edge, edge), 1e-300),
+            0.0,
+            1.0,
+        )
+        foot = a + t[:, :, None] * edge
+        gap = np.linalg.norm(points[:, None] - foot, axis=2)
+        closest = gap.argmin(axis=1)
+        better = gap[np.arange(len(points)), closest] < best
+        best[better] = gap[better, closest[better]]
+        nearest[better] = foot[better, closest[better]]
+        sides.append(edge[..., 0] * offset[..., 1] - edge[..., 1] * offset[..., 0])
+    sides = np.stack(sides)
+    inside = ((sides > 0).all(axis=0) | (sides < 0).all(axis=0)).any(axis=1)
+    best[inside] = 0.0
+    nearest[inside] = points[inside]
+    return best, nearest
+
+
+def test_free_radii_are_the_sideways_clearance_of_the_band_widened_by_the_margin(
+    model, scene, turtlebot, points
+):
+    """A radius is the floor distance to the surfaces within the band widened by 1 mm at
+    both ends, less the robot's radius and 1 mm, capped at 0.1 m: how far the robot may
+    move sideways, which for a sloped face is more than FCL's 3D distance."""
+    band = (turtlebot.ground_clearance, turtlebot.height)
+    gaps, _ = horizontal_gaps(scene, points, (band[0] - 1e-3, band[1] + 1e-3))
+    radii = model.free_radii(points)
+    certified = radii > 0
+    assert certified.sum() > 1000 and (radii[certified] < 0.1).sum() > 200
+    expected = np.minimum(gaps - turtlebot.radius - 1e-3, 0.1)
+    np.testing.assert_allclose(radii[certified], expected[certified], rtol=0, atol=1e-9)
+    # Every point far enough from the widened band's surfaces and outside the solids
+    # is certified.
+    outside = ~np.array([inside_a_solid(x, y, 0.2) for x, y in points.tolist()])
+    assert (certified == (outside & (expected > 0))).all()
+
+
+def test_the_robot_touches_a_surface_just_beyond_its_sideways_clearance(
+    model, scene, reference, turtlebot, points
+):
+    """Moved towards the nearest surface within the band by its clearance less 0.2 mm, the
+    robot touches nothing (FCL); by 0.2 mm more, it touches: the clearance is exact, and a
+    free radius never exceeds it."""
+    band = (turtlebot.ground_clearance, turtlebot.height)
+    gaps, nearest = horizontal_gaps(scene, points, band)
+    clearance = gaps - turtlebot.radius
+    near = np.flatnonzero((clearance > 0.005) & (clearance < 0.09))[:150]
+    assert len(near) == 150
+    assert (model.free_radii(points[near]) <= clearance[near] - 1e-3 + 1e-12).all()
+    towards = (nearest[near] - points[near]) / gaps[near, None]
+    for margin, touches in ((-2e-4, False), (2e-4, True)):
+        moved = points[near] + (clearance[near] + margin)[:, None] * towards
+        assert [reference.touches(x, y) for x, y in moved.tolist()] == [touches] * len(near)
+    # Sloped faces make FCL's 3D distance shorter than the sideways clearance somewhere
+    # (FCL's distances run up to 1e-4 m long, as on the lab).
+    distances = np.array([reference.distance(x, y) for x, y in points[near].tolist()])
+    assert (distances <= clearance[near] + 1e-4).all()
+    assert (distances < clearance[near] - 1e-3).any()
+
+
+@pytest.mark.parametrize(
+    ("solid", "what"),
+    [
+        (PLATE_IN_BAND, "a plate inside the band blocks the robot"),
+        (BOX_ACROSS_THE_TOP, "a box whose underside is in the band blocks the robot"),
+        (TETRAHEDRON, "a solid rising through the band blocks the robot"),
+    ],
+)
+def test_the_band_decides_which_solids_block(model, solid, what):
+    x, y = solid.centroid[:2]
+    assert not model.is_valid(x, y), what
+    assert model.free_radii(np.array([[x, y]]))[0] == -np.inf, what
+
+
+def test_a_mat_below_the_band_is_driven_over(model):
+    x, y = MAT_BELOW_THE_BAND.centroid[:2]
+    assert model.is_valid(x, y)
+    assert model.free_radii(np.array([[x, y]]))[0] > 0
