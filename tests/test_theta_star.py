@@ -17,6 +17,7 @@ from .gridworld import (
     EXACT,
     INFEASIBLE,
     MOVINGAI,
+    PostsChecker,
     array_setup,
     dense,
     dijkstra_length,
@@ -27,6 +28,8 @@ from .gridworld import (
     solve,
     turns,
 )
+from .reference_astar import MoveRules
+from .reference_theta import repaired, sight_line_cells, theta_star
 
 
 def all_valid(si, points: np.ndarray) -> bool:
@@ -174,3 +177,119 @@ def test_stats_count_segments_and_their_length_in_the_papers_units():
     assert status == EXACT and length == pytest.approx(math.hypot(24, 9))
     assert planner.stats.path_steps == 1
     assert planner.stats.grid_cost == round(10 * math.hypot(24, 9))
+
+
+def path_cells(planner) -> list[tuple[int, int]]:
+    return [(int(x), int(y)) for x, y in np.floor(planner.last_path).tolist()]
+
+
+@pytest.mark.parametrize("lazy", [True, False])
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(problem=occupancy_problems(max_size=12))
+def test_the_search_is_the_reference_theta_star(lazy, problem):
+    """Expanded and generated counts and the path equal an independent Theta* (or Lazy
+    Theta*) written from the docstrings (tests/reference_theta.py)."""
+    free, start, goal = problem
+    expected = theta_star(MoveRules(free, corner_cutting=False), start, goal, lazy)
+    ss = array_setup(free, start, goal)
+    planner = ThetaStar(ss.getSpaceInformation(), resolution=1.0, lazy=lazy)
+    status, _ = solve(ss, planner)
+    assert (planner.stats.expanded, planner.stats.generated) == (
+        expected.expanded,
+        expected.generated,
+    )
+    if expected.path is None:
+        assert status == INFEASIBLE
+    else:
+        assert status == EXACT
+        assert path_cells(planner) == expected.path
+
+
+# Lazy Theta* re-parents expanded nodes that cannot see their parent on these grids
+# (# blocked, S start, G goal; the top line is the highest y).
+REPARENTING_GRIDS = [
+    """
+    ..........
+    ....##....
+    ....##..G.
+    .S..##....
+    ..........
+    """,
+    """
+    ...#......
+    ...#.###..
+    .S.#...#G.
+    .......#..
+    ....#.....
+    """,
+]
+
+
+@pytest.mark.parametrize("lazy", [True, False])
+@pytest.mark.parametrize("text", REPARENTING_GRIDS)
+def test_lazy_theta_star_reparents_as_the_reference_does(lazy, text):
+    rows = [line.strip() for line in text.strip().splitlines()][::-1]
+    free = np.array([[row[x] != "#" for row in rows] for x in range(len(rows[0]))])
+    marks = {row[x]: (x, y) for y, row in enumerate(rows) for x in range(len(row))}
+    expected = theta_star(MoveRules(free, corner_cutting=False), marks["S"], marks["G"], lazy)
+    assert expected.reparented > 0 if lazy else expected.reparented == 0
+    ss = array_setup(free, marks["S"], marks["G"])
+    planner = ThetaStar(ss.getSpaceInformation(), resolution=1.0, lazy=lazy)
+    assert solve(ss, planner)[0] == EXACT
+    assert (planner.stats.expanded, planner.stats.generated) == (
+        expected.expanded,
+        expected.generated,
+    )
+    assert path_cells(planner) == expected.path
+
+
+def test_sight_line_cells_are_the_cells_the_segment_walks_as_integers():
+    from gridplan_ompl.grid.directions import node_offsets
+    from gridplan_ompl.planners.theta_star import sight_line_cells as planner_cells
+
+    ny = 9
+    for a, b in [((0, 0), (7, 3)), ((6, 8), (0, 2)), ((3, 0), (3, 8)), ((1, 7), (6, 1))]:
+        cells = planner_cells(a[0] * ny + a[1], b[0] * ny + b[1], ny, node_offsets(ny))
+        assert cells.dtype.kind == "i"
+        assert [divmod(int(c), ny) for c in cells] == sight_line_cells(a, b)
+
+
+# Posts on the segment between the centres of cells (0, 0) and (19, 3), off every move
+# between neighbouring cell centres; the second set makes a piece of two moves fail.
+POST_SETS = [
+    [(6.2, 1.4)],
+    [(3.73, 1.01), (10.0, 1.75), (12.3, 2.06)],
+]
+
+
+@pytest.mark.parametrize("posts", POST_SETS)
+def test_a_failing_segment_keeps_the_cells_halving_gives(posts):
+    """A segment that fails checkMotion is split at its middle cell, and so on, until
+    each piece passes: the path is exactly the reference halving's cells
+    (tests/reference_theta.py), and every piece passes checkMotion."""
+    free = np.ones((20, 5), dtype=bool)
+    ss = array_setup(free, (0, 0), (19, 3), posts=np.array(posts), post_radius=0.05)
+    ss.setup()  # the motion validator checks every 0.05 cells from here on
+    si = ss.getSpaceInformation()
+    assert isinstance(si.getStateValidityChecker(), PostsChecker)
+
+    def motion_ok(a, b) -> bool:
+        sa, sb = si.allocState(), si.allocState()
+        sa[0], sa[1], sb[0], sb[1] = a[0] + 0.5, a[1] + 0.5, b[0] + 0.5, b[1] + 0.5
+        return si.checkMotion(sa, sb)
+
+    # The posts break no move between neighbouring cells: the grid sees start to goal.
+    assert all(
+        motion_ok((i, j), (i + di, j + dj))
+        for i in range(20)
+        for j in range(5)
+        for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1))
+        if i + di < 20 and 0 <= j + dj < 5
+    )
+    expected, failed = repaired(sight_line_cells((0, 0), (19, 3)), motion_ok)
+    assert failed[0] == 21 and (len(posts) == 1 or 2 in failed)
+    planner = ThetaStar(si, resolution=1.0)
+    status, _ = solve(ss, planner)
+    assert status == EXACT and planner.repaired_segments == 1
+    assert path_cells(planner) == expected
+    assert ss.getSolutionPath().check()

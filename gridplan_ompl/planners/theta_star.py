@@ -256,7 +256,7 @@ class ThetaStar(ModifiedAStar):
                 pieces.append(nodes[k + 1 : k + 2])
             else:
                 cells = sight_line_cells(nodes[k], nodes[k + 1], ny, offsets)
-                pieces.append(_valid_pieces(si, graph, cells)[1:])
+                pieces.append(_valid_pieces(si, graph, cells))
         if self.repaired_segments:
             ou.OMPL_DEBUG(
                 f"{self.getName()}: {self.repaired_segments} segment(s) failed checkMotion "
@@ -266,10 +266,11 @@ class ThetaStar(ModifiedAStar):
 
 
 def _valid_pieces(si: ob.SpaceInformation, graph: SearchGraph, cells: np.ndarray) -> np.ndarray:
-    """The cells of ``cells`` (a chain of allowed moves) a path keeps so that each piece
-    between two kept cells passes ``checkMotion``: a piece that fails is split in halves."""
+    """The cells after the first of ``cells`` (a chain of allowed moves) that a path keeps
+    so that each piece between two kept cells passes ``checkMotion``: a piece that fails
+    is split in halves."""
     centres = graph.spec.node_centres(cells)
-    keep = [0]
+    keep = []
     pieces = [(0, len(cells) - 1)]
     while pieces:
         first, last = pieces.pop()
