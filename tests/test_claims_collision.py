@@ -214,3 +214,51 @@ def test_a_mat_below_the_band_is_driven_over(model):
     x, y = MAT_BELOW_THE_BAND.centroid[:2]
     assert model.is_valid(x, y)
     assert model.free_radii(np.array([[x, y]]))[0] > 0
+
+
+def reference_hulls(mesh: trimesh.Trimesh, band: tuple[float, float]) -> list[np.ndarray]:
+    """Per non-vertical face meeting the heights ``band``, in face order: the convex hull
+    (counter-clockwise from its lowest-then-leftmost corner, collinear points dropped) of
+    the floor projection of its part within them, by trimesh's slicing and scipy's Qhull."""
+    from scipy.spatial import ConvexHull
+
+    hulls = []
+    for face in mesh.faces[np.abs(mesh.face_normals[:, 2]) > 1e-9]:
+        corners = mesh.vertices[face]
+        if corners[:, 2].max() < band[0] or corners[:, 2].min() > band[1]:
+            continue
+        vertices, faces = corners, np.array([[0, 1, 2]])
+        for normal, height in (((0, 0, 1), band[0]), ((0, 0, -1), band[1])):
+            vertices, faces, _ = trimesh.intersections.slice_faces_plane(
+                vertices, faces, np.array(normal, dtype=float), np.array((0, 0, height))
+            )
+        points = np.unique(vertices[np.unique(faces)][:, :2].round(12), axis=0)
+        if len(points) <= 2:
+            hulls.append(points)
+            continue
+        ring = points[ConvexHull(points).vertices]  # counter-clockwise
+        # Qhull keeps a corner that rounding put a hair outside the line of its neighbours.
+        before, after = np.roll(ring, 1, axis=0) - ring, np.roll(ring, -1, axis=0) - ring
+        turn = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0]
+        ring = ring[np.abs(turn) > 1e-12]
+        hulls.append(np.roll(ring, -np.lexsort((ring[:, 0], ring[:, 1]))[0], axis=0))
+    return hulls
+
+
+@pytest.mark.parametrize("widened", [True, False])
+def test_sloped_and_level_faces_are_stored_as_counter_clockwise_hulls(
+    model, scene, turtlebot, widened
+):
+    """Each face that is not vertical becomes the convex hull of its part within the band
+    (widened, or narrowed, by the 1 mm margin), counter-clockwise as the inside test of
+    the distance kernel needs, collinear points dropped."""
+    margin = 1e-3 if widened else -1e-3
+    band = (turtlebot.ground_clearance - margin, turtlebot.height + margin)
+    expected = reference_hulls(scene, band)
+    polygons = model.footprint.outer if widened else model.footprint.inner
+    assert len(expected) > 20 and any(len(hull) >= 4 for hull in expected)
+    for k, hull in enumerate(expected):
+        stored = polygons.vertices[k, : polygons.counts[k]]
+        if len(stored) >= 3:
+            stored = np.roll(stored, -np.lexsort((stored[:, 0], stored[:, 1]))[0], axis=0)
+        np.testing.assert_allclose(stored, hull, rtol=0, atol=1e-9, err_msg=f"face {k}")

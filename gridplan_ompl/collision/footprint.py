@@ -169,9 +169,8 @@ def _hull(points: np.ndarray) -> np.ndarray:
             chain.append(p)
         return chain
 
-    lower, upper = half(order), half(order[::-1])
-    hull = lower[:-1] + upper[:-1]
-    return np.array(hull if len(hull) >= 2 else [order[0], order[-1]])
+    # Three or more distinct points: each chain holds at least the first and last.
+    return np.array(half(order)[:-1] + half(order[::-1])[:-1])
 
 
 def _merged(segments: np.ndarray) -> list[np.ndarray]:
