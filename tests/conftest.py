@@ -9,8 +9,14 @@ import pytest
 
 # mutmut (which sets MUTANT_UNDER_TEST) mutates the numba kernels too, and numba cannot
 # compile its trampolines: under it they run as Python. Set before numba is imported.
+# A property test a mutant fails is not shrunk to a minimal example there: in pure Python
+# that took minutes per mutant, and only whether it fails counts.
 if "MUTANT_UNDER_TEST" in os.environ:
     os.environ["NUMBA_DISABLE_JIT"] = "1"
+    from hypothesis import Phase, settings
+
+    settings.register_profile("mutation", phases=[Phase.explicit, Phase.reuse, Phase.generate])
+    settings.load_profile("mutation")
 
 from gridplan_ompl.collision import CollisionModel
 from gridplan_ompl.robot import load_robot

@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 from ompl import base as ob
 
 from gridplan_ompl import GridAStar, JumpAStar, ModifiedAStar
+from gridplan_ompl.planners import search
 
 from .gridworld import array_setup
 from .reference_astar import (
@@ -182,3 +183,39 @@ def test_counts_equal_the_reference_search_on_random_grids(problem, planner):
     results = reference_for_any_order(planner_class, free, start, goal, reference_heuristic)
     assume(len(results) == 1)
     assert_same_search(planner_class, free, start, goal, results.pop(), heuristic)
+
+
+def four_neighbours(
+    current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
+):
+    """Only the four straight moves: a rule written as the search module says one is."""
+    count = 0
+    for d in range(4):
+        if move_ok[d, current]:
+            out_node[count] = current + offsets[d]
+            out_via[count] = current
+            out_cost[count] = costs[d]
+            count += 1
+    return count
+
+
+class FourConnectedAStar(ModifiedAStar):
+    expansion_rule = search.expansion_rule(four_neighbours)
+
+
+def test_a_planner_with_a_rule_of_its_own_searches_by_it():
+    """A rule made with ``search.expansion_rule`` is the function it wraps, documented as
+    it is, and the search offers exactly what it returns."""
+    rule = FourConnectedAStar.expansion_rule
+    assert rule.function is four_neighbours and rule.__doc__ == four_neighbours.__doc__
+    for text in GRIDS.values():
+        free, start, goal = parse(text)
+        rules = MoveRules(free, corner_cutting=False, order=MOVES[:4])
+        expected = astar(start, goal, rules.single_steps, octile)
+        assert_same_search(FourConnectedAStar, free, start, goal, expected)
+        ss = array_setup(free, start, goal)
+        planner = FourConnectedAStar(ss.getSpaceInformation(), resolution=1.0)
+        ss.setPlanner(planner)
+        if ss.solve(10.0).getStatus() == ob.PlannerStatus.EXACT_SOLUTION:
+            steps = np.abs(np.diff(planner.last_path, axis=0)).sum(axis=1)
+            np.testing.assert_array_equal(steps, 1.0)
