@@ -199,13 +199,14 @@ def four_neighbours(
     return count
 
 
-class FourConnectedAStar(ModifiedAStar):
-    expansion_rule = search.expansion_rule(four_neighbours)
-
-
 def test_a_planner_with_a_rule_of_its_own_searches_by_it():
     """A rule made with ``search.expansion_rule`` is the function it wraps, documented as
     it is, and the search offers exactly what it returns."""
+
+    # Made here, not at import: mutmut credits what runs at import to no test.
+    class FourConnectedAStar(ModifiedAStar):
+        expansion_rule = search.expansion_rule(four_neighbours)
+
     rule = FourConnectedAStar.expansion_rule
     assert rule.function is four_neighbours and rule.__doc__ == four_neighbours.__doc__
     for text in GRIDS.values():
