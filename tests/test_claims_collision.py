@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 import trimesh
 
+from gridplan_ompl import load_robot
 from gridplan_ompl.collision import CollisionModel
 
 # Rotations (degrees about x, y) and places of the solids; each is the convex hull of
@@ -38,7 +39,21 @@ MAT_BELOW_THE_BAND = trimesh.creation.box(
 RANDOM_HULL = trimesh.convex.convex_hull(
     np.random.default_rng(5).uniform((2.7, 1.3, -0.1), (3.3, 1.9, 0.6), size=(12, 3))
 )
+# Solids whose one vertex touches the band widened by the model's 1 mm margin exactly:
+# the face parts within it are single points.
+ROBOT = load_robot()
+HANGING_PYRAMID = trimesh.convex.convex_hull(
+    [(0.0, -1.6, ROBOT.height + 1e-3)]
+    + [(0.3 * a, -1.6 + 0.3 * b, 0.7) for a in (-1, 1) for b in (-1, 1)]
+)
+BUMP = trimesh.convex.convex_hull(
+    [(1.5, -1.6, ROBOT.ground_clearance - 1e-3)]
+    + [(1.5 + 0.3 * a, -1.6 + 0.3 * b, -0.05) for a in (-1, 1) for b in (-1, 1)]
+)
+APEXES = [(0.0, -1.6), (1.5, -1.6)]
 SOLIDS = [
+    HANGING_PYRAMID,
+    BUMP,
     TILTED_BOX,
     TETRAHEDRON,
     PLATE_IN_BAND,
@@ -103,7 +118,13 @@ def reference(scene, turtlebot):
 def points(scene):
     rng = np.random.default_rng(21)
     low, high = scene.bounds[0, :2] - 0.4, scene.bounds[1, :2] + 0.4
-    return rng.uniform(low, high, size=(3000, 2))
+    # And points all round the two apexes, within the free radii's reach of them.
+    angle = rng.uniform(0, 2 * np.pi, size=(2, 60))
+    gap = ROBOT.radius + rng.uniform(0.002, 0.12, size=(2, 60))
+    rings = np.array(APEXES)[:, None] + gap[..., None] * np.stack(
+        [np.cos(angle), np.sin(angle)], axis=-1
+    )
+    return np.concatenate([rng.uniform(low, high, size=(3000, 2)), rings.reshape(-1, 2)])
 
 
 def test_validity_is_fcl_contact_or_containment_of_the_centre(model, reference, points):
@@ -151,6 +172,15 @@ def horizontal_gaps(
     inside = ((sides > 0).all(axis=0) | (sides < 0).all(axis=0)).any(axis=1)
     best[inside] = 0.0
     nearest[inside] = points[inside]
+    # The band is closed: a vertex on its boundary, which slicing drops, belongs to it.
+    z = mesh.vertices[:, 2]
+    touching = mesh.vertices[(z >= band[0]) & (z <= band[1]), :2]
+    if len(touching):
+        gap = np.linalg.norm(points[:, None] - touching[None], axis=2)
+        closest = gap.argmin(axis=1)
+        better = gap[np.arange(len(points)), closest] < best
+        best[better] = gap[better, closest[better]]
+        nearest[better] = touching[closest[better]]
     return best, nearest
 
 
@@ -232,7 +262,11 @@ def reference_hulls(mesh: trimesh.Trimesh, band: tuple[float, float]) -> list[np
             vertices, faces, _ = trimesh.intersections.slice_faces_plane(
                 vertices, faces, np.array(normal, dtype=float), np.array((0, 0, height))
             )
-        points = np.unique(vertices[np.unique(faces)][:, :2].round(12), axis=0)
+        # The band is closed: a corner on its boundary, which slicing drops, is kept.
+        on_band = corners[(corners[:, 2] >= band[0]) & (corners[:, 2] <= band[1])]
+        points = np.unique(
+            np.concatenate([vertices[np.unique(faces)], on_band])[:, :2].round(12), axis=0
+        )
         if len(points) <= 2:
             hulls.append(points)
             continue
