@@ -207,8 +207,24 @@ def test_mesh_of_a_map_without_blocked_cells_is_refused():
     [
         (np.zeros((0, 3), dtype=bool), (0, 0), 1.0, "non-empty 2D bool"),
         (np.zeros((3, 3), dtype=int), (0, 0), 1.0, "non-empty 2D bool"),
-        (np.zeros((3, 3), dtype=bool), (0, float("nan")), 1.0, "origin"),
-        (np.zeros((3, 3), dtype=bool), (0, 0), 0.0, "resolution"),
+        (
+            np.zeros((3, 3), dtype=bool),
+            (0, float("nan")),
+            1.0,
+            r"^occupancy grid origin \(m\) must be a finite number, got nan$",
+        ),
+        (
+            np.zeros((3, 3), dtype=bool),
+            (0, 0, 0),
+            1.0,
+            r"^occupancy grid origin must be \(x, y\), got \(0, 0, 0\)$",
+        ),
+        (
+            np.zeros((3, 3), dtype=bool),
+            (0, 0),
+            0.0,
+            r"^occupancy grid resolution \(m\) must be a finite number > 0, got 0.0$",
+        ),
     ],
 )
 def test_bad_grids_are_refused(blocked, origin, resolution, message):
@@ -218,5 +234,73 @@ def test_bad_grids_are_refused(blocked, origin, resolution, message):
 
 def test_negative_radius_is_refused():
     grid = OccupancyGrid(np.zeros((2, 2), dtype=bool), (0.0, 0.0), 1.0)
-    with pytest.raises(GridplanInputError, match="radius"):
+    with pytest.raises(
+        GridplanInputError, match=r"^robot radius \(m\) must be a finite number >= 0, got -0.1$"
+    ):
         OccupancyDiskModel(grid, -0.1)
+
+
+def test_a_grid_keeps_its_inputs_as_contiguous_bools_and_plain_floats():
+    blocked = np.array([[True, False, False], [False, False, True]])
+    grid = OccupancyGrid(blocked.T, np.array([1, 2]), 1)  # a transposed view, integers
+    assert grid.blocked.flags.c_contiguous and (grid.blocked == blocked.T).all()
+    assert grid.origin == (1.0, 2.0) and all(type(v) is float for v in grid.origin)
+    assert type(grid.origin) is tuple
+    assert grid.resolution == 1.0 and type(grid.resolution) is float
+    assert grid.bounds == ((1.0, 2.0), (4.0, 4.0))
+    model = OccupancyDiskModel(grid, 0.5)
+    assert model.grid is grid and model.radius == 0.5
+
+
+def test_batch_answers_are_bool_arrays():
+    grid = OccupancyGrid(np.zeros((4, 4), dtype=bool), (0.0, 0.0), 1.0)
+    model = OccupancyDiskModel(grid, 0.5)
+    points = np.array([[1.0, 1.0], [2.0, 2.5], [0.2, 2.0]])
+    assert model.are_valid(points).dtype == np.bool_
+    assert model.interior_motions_valid(points[:2], points[1:], 4).dtype == np.bool_
+
+
+@pytest.mark.parametrize("blocked_state", [1, 2, 3])
+def test_a_motion_is_invalid_when_any_one_interior_state_is(blocked_state):
+    """Motions of four segments whose one invalid interior state is the first, the
+    middle or the last (a point robot, one blocked cell under that state)."""
+    blocked = np.zeros((8, 3), dtype=bool)
+    blocked[2 * blocked_state, 1] = True
+    grid = OccupancyGrid(blocked, (0.0, 0.0), 1.0)
+    model = OccupancyDiskModel(grid, 0.0)
+    start, end = np.array([[0.5, 1.5]]), np.array([[8.0 - 1e-9, 1.5]])
+    fractions = np.arange(1, 4) / 4
+    states = start + fractions[:, None] * (end - start)
+    assert model.are_valid(states).tolist() == [k != blocked_state for k in (1, 2, 3)]
+    assert model.interior_motions_valid(start, end, 4).tolist() == [False]
+    assert model.interior_motions_valid(start, end, 1).tolist() == [True]  # no interior
+
+
+def test_outside_a_grid_with_free_surroundings_the_disk_still_reaches_its_edge_cells():
+    """Five-cell radius at 5 cm cells, blocked left column, free beyond: a centre 3.5 to
+    4.9 cells left of the grid touches that column; 5.1 cells left it does not."""
+    blocked = np.zeros((6, 6), dtype=bool)
+    blocked[0, :] = True
+    grid = OccupancyGrid(blocked, (0.0, 0.0), 0.05, beyond_blocked=False)
+    model = OccupancyDiskModel(grid, 0.25)
+    near = np.column_stack([-0.05 * np.array([3.5, 4.2, 4.9]), np.full(3, 0.15)])
+    np.testing.assert_array_equal(model.are_valid(near), False)
+    assert model.is_valid(-0.05 * 5.1, 0.15)
+
+
+def test_the_clearance_raster_is_the_distance_between_cell_centres():
+    """Cell by cell: the distance in cells to the nearest blocked cell's centre, the blocked
+    ring beyond the grid included, or inf without any blocked cell (brute force)."""
+    from gridplan_ompl.collision.occupancy import _clearance_cells
+
+    rng = np.random.default_rng(4)
+    for beyond_blocked in (True, False):
+        blocked = rng.random((7, 5)) < 0.15
+        grid = OccupancyGrid(blocked, (0.0, 0.0), 1.0, beyond_blocked=beyond_blocked)
+        padded = np.pad(blocked, 1, constant_values=beyond_blocked)
+        centres = np.argwhere(padded) - 1
+        i, j = np.indices(blocked.shape)
+        expected = np.hypot(i[..., None] - centres[:, 0], j[..., None] - centres[:, 1]).min(axis=-1)
+        np.testing.assert_allclose(_clearance_cells(grid), expected)
+    empty = OccupancyGrid(np.zeros((3, 2), dtype=bool), (0.0, 0.0), 1.0, beyond_blocked=False)
+    assert np.isinf(_clearance_cells(empty)).all()
