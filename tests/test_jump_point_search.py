@@ -27,6 +27,8 @@ from .gridworld import (
     set_query,
     solve,
 )
+from .reference_astar import MOVES, MoveRules
+from .reference_jps import jump_point_search, single_moves
 
 SINGLE_MOVES = {(1, 0), (0, 1), (1, 1)}
 
@@ -143,3 +145,81 @@ def test_lab_length_equals_modified_astar_with_far_fewer_expansions(case):
         ss.clear()
     assert lengths[JumpPointSearch] == pytest.approx(lengths[ModifiedAStar], abs=1e-9)
     assert expanded[JumpPointSearch] < 0.15 * expanded[ModifiedAStar]
+
+
+def reference_problem(ss, planner, free):
+    """(allowed, irregular) for the reference: the planner's graph moves (pinned against
+    OMPL's own checks in test_claims_grid) and the cells within two moves (Chebyshev) of a
+    cell where they differ from the plain grid's, every move between free cells without
+    corner cutting."""
+    graph = planner.search_graph()
+    nx, ny = free.shape
+    move_ok = graph.move_ok.reshape(8, nx, ny)
+    index = {move: d for d, move in enumerate(MOVES)}
+    plain = MoveRules(graph.accepted, corner_cutting=False)
+
+    def allowed(cell, move):
+        return 0 <= cell[0] < nx and 0 <= cell[1] < ny and bool(move_ok[index[move]][cell])
+
+    odd = [
+        (i, j)
+        for i in range(nx)
+        for j in range(ny)
+        if any(allowed((i, j), move) != plain.allowed((i, j), move) for move in MOVES)
+    ]
+    irregular = {(i + a, j + b) for i, j in odd for a in range(-2, 3) for b in range(-2, 3)}
+    return allowed, irregular
+
+
+def assert_reference_search(free, start, goal, posts=None):
+    ss = array_setup(free, start, goal, posts=posts)
+    planner = JumpPointSearch(ss.getSpaceInformation(), resolution=1.0)
+    status, _ = solve(ss, planner)
+    allowed, irregular = reference_problem(ss, planner, free)
+    expected = jump_point_search(allowed, irregular, start, goal)
+    assert (planner.stats.expanded, planner.stats.generated) == (
+        expected.expanded,
+        expected.generated,
+    )
+    if expected.jump_points is None:
+        assert status == INFEASIBLE
+    else:
+        assert status == EXACT
+        cells = [(int(x), int(y)) for x, y in np.floor(planner.last_path).tolist()]
+        assert cells == single_moves(expected.jump_points)
+    return expected
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(problem=occupancy_problems(max_size=24, max_blocked=0.35))
+def test_the_search_is_the_reference_jump_point_search(problem):
+    """Expanded and generated counts and the path equal an independent JPS written from
+    the docstrings (tests/reference_jps.py)."""
+    assert_reference_search(*problem)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(problem=problems_with_posts())
+def test_near_broken_moves_the_search_is_the_reference_one(problem):
+    free, start, goal, posts = problem
+    assert_reference_search(free, start, goal, posts)
+
+
+def test_a_jump_that_ends_in_the_first_cell_is_a_jump_point():
+    """Cell (0, 0) is node 0: a straight jump that ends there still reaches it."""
+    free = np.ones((6, 1), dtype=bool)
+    expected = assert_reference_search(free, (5, 0), (0, 0))
+    assert expected.jump_points == [(5, 0), (0, 0)]
+
+
+def test_full_offer_buffers_end_diagonal_scans_as_the_reference_does():
+    """On sparse 40 x 40 grids long diagonal scans find more jump points than the 16
+    offers an expansion may make: the scan then offers its diagonal cell and stops."""
+    rng = np.random.default_rng(3)
+    overflows = 0
+    for _ in range(8):
+        free = rng.random((40, 40)) >= 0.04
+        cells = np.argwhere(free)
+        start, goal = (tuple(int(v) for v in cells[k]) for k in rng.choice(len(cells), 2))
+        overflows += assert_reference_search(free, start, goal).overflows
+    assert overflows >= 5
