@@ -14,9 +14,10 @@ import fcl
 import numpy as np
 import pytest
 import trimesh
+from ompl import base as ob
 
 from gridplan_ompl import load_robot
-from gridplan_ompl.collision import CollisionModel
+from gridplan_ompl.collision import CollisionModel, FclValidityChecker
 
 # Rotations (degrees about x, y) and places of the solids; each is the convex hull of
 # its corners, far enough from the others that the robot never touches two at once.
@@ -296,3 +297,21 @@ def test_sloped_and_level_faces_are_stored_as_counter_clockwise_hulls(
         if len(stored) >= 3:
             stored = np.roll(stored, -np.lexsort((stored[:, 0], stored[:, 1]))[0], axis=0)
         np.testing.assert_allclose(stored, hull, rtol=0, atol=1e-9, err_msg=f"face {k}")
+
+
+def test_the_checkers_clearance_is_the_models_at_the_states_position(model, points):
+    """OMPL asks ``clearance(state)`` (optimization objectives use it): FCL's distance at
+    that state's (x, y), not at any other coordinate."""
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(-5.0)
+    bounds.setHigh(5.0)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    checker = FclValidityChecker(si, model)
+    state = si.allocState()
+    free = points[model.free_radii(points) > 0.05][:20]
+    assert len(free) == 20 and not np.isclose(free[:, 0], free[:, 1]).any()
+    for x, y in free.tolist():
+        state[0], state[1] = x, y
+        assert checker.clearance(state) == model.clearance(x, y) > 0

@@ -206,7 +206,8 @@ def test_the_search_is_the_reference_theta_star(lazy, problem):
 
 
 # Lazy Theta* re-parents expanded nodes that cannot see their parent on these grids
-# (# blocked, S start, G goal; the top line is the highest y).
+# (# blocked, S start, G goal; the top line is the highest y); on the third, two expanded
+# neighbours offer a node the same cost, and the first in move order is its parent.
 REPARENTING_GRIDS = [
     """
     ..........
@@ -221,6 +222,17 @@ REPARENTING_GRIDS = [
     .S.#...#G.
     .......#..
     ....#.....
+    """,
+    """
+    .#....
+    #S....
+    .#.#..
+    .#...#
+    .....#
+    ......
+    ......
+    ......
+    .G....
     """,
 ]
 
@@ -293,3 +305,34 @@ def test_a_failing_segment_keeps_the_cells_halving_gives(posts):
     assert status == EXACT and planner.repaired_segments == 1
     assert path_cells(planner) == expected
     assert ss.getSolutionPath().check()
+
+
+def test_by_default_theta_star_is_lazy_with_a_bool_record_and_no_repairs_yet():
+    free = np.ones((6, 6), dtype=bool)
+    ss = array_setup(free, (0, 0), (5, 3))
+    si = ss.getSpaceInformation()
+    default = ThetaStar(si, resolution=1.0)
+    lazy, eager = ThetaStar(si, 1.0, lazy=True), ThetaStar(si, 1.0, lazy=False)
+    assert default.lazy and default.expansion_rule is lazy.expansion_rule
+    assert eager.expansion_rule is not lazy.expansion_rule
+    assert default.repaired_segments == 0
+    solve(ss, default)
+    marks = default.query_marks(default.search_graph(), 0, 1)
+    assert marks.dtype == np.bool_ and marks.shape == (36,) and not marks.any()
+    default.repaired_segments = 3
+    default.clear()
+    assert default.repaired_segments == 0
+
+
+def test_the_robot_radius_shapes_theta_stars_graph_as_modified_astars():
+    free = np.ones((15, 15), dtype=bool)
+    free[7, 4:11] = False
+    graphs = []
+    for planner_class in (ThetaStar, ModifiedAStar):
+        ss = array_setup(free, (2, 2), (12, 12))
+        planner = planner_class(ss.getSpaceInformation(), resolution=1.0, robot_radius=1.2)
+        assert solve(ss, planner)[0] == EXACT
+        graphs.append(planner.search_graph())
+    np.testing.assert_array_equal(graphs[0].accepted, graphs[1].accepted)
+    np.testing.assert_array_equal(graphs[0].move_ok, graphs[1].move_ok)
+    assert graphs[0].accepted.sum() < free.sum() - 50  # the radius removed cells
