@@ -154,7 +154,7 @@ def test_the_robot_radius_is_in_metres_at_any_resolution():
 
 
 @pytest.mark.parametrize("planner_class", ALL_PLANNERS)
-def test_a_stop_request_before_the_search_is_a_timeout_that_expands_nothing(planner_class):
+def test_a_stop_request_before_the_search_is_a_timeout_that_expands_nothing(planner_class, capfd):
     ss = array_setup(random_free(1), (0, 0), (13, 10))
     ss.getProblemDefinition().clearSolutionPaths()
     si = ss.getSpaceInformation()
@@ -165,10 +165,13 @@ def test_a_stop_request_before_the_search_is_a_timeout_that_expands_nothing(plan
     solve(ss, planner_class(si, resolution=1.0))
     set_query(ss, (0, 0), (13, 10))
     ss.setPlanner(planner)
+    capfd.readouterr()
     assert ss.solve(ob.PlannerTerminationCondition(lambda: True)).getStatus() == (
         ob.PlannerStatus.TIMEOUT
     )
     assert planner.stats.expanded == 0 and planner.last_path is None
+    # A timeout is OMPL's to report: the planner adds no warning of its own.
+    assert f"{planner.getName()}:" not in capfd.readouterr().err
 
 
 # --- joining the start and goal to the grid, the solution path ----------------------------
@@ -212,6 +215,7 @@ def test_the_path_runs_start_cell_centres_goal_without_repeating_a_point(planner
         assert np.all((inner - 0.5) % 1.0 == 0)  # cell centres between the exact ends
         assert (np.abs(np.diff(points, axis=0)).sum(axis=1) > 0).all()
         assert len(ss.getProblemDefinition().getSolutionPath().getStates()) == len(points)
+        assert ss.getSolutionPlannerName() == planner.getName()
 
 
 def test_statistics_count_the_cell_moves_in_the_papers_units():
