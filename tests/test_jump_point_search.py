@@ -206,10 +206,12 @@ def test_near_broken_moves_the_search_is_the_reference_one(problem):
 
 
 def test_a_jump_that_ends_in_the_first_cell_is_a_jump_point():
-    """Cell (0, 0) is node 0: a straight jump that ends there still reaches it."""
-    free = np.ones((6, 1), dtype=bool)
-    expected = assert_reference_search(free, (5, 0), (0, 0))
+    """Cell (0, 0) is node 0: a straight jump that ends there still reaches it, from the
+    start or from a cell of a diagonal scan."""
+    expected = assert_reference_search(np.ones((6, 1), dtype=bool), (5, 0), (0, 0))
     assert expected.jump_points == [(5, 0), (0, 0)]
+    expected = assert_reference_search(np.ones((5, 4), dtype=bool), (3, 2), (0, 0))
+    assert expected.jump_points == [(3, 2), (0, 0)]
 
 
 def test_full_offer_buffers_end_diagonal_scans_as_the_reference_does():

@@ -20,6 +20,9 @@ _PARTS = np.array([(0, 1), (2, 1), (2, 3), (0, 3)], dtype=np.int64)
 # The move along (sign di + 1, sign dj + 1).
 _MOVE_ALONG = np.array([[6, 2, 5], [3, -1, 1], [7, 0, 4]], dtype=np.int64)
 
+# What a jump that runs into a blocked move returns instead of a node.
+_NO_JUMP = -1
+
 # Cells this close (in moves) to an irregular move are searched without pruning: every
 # path the pruning rule compares at a cell runs within two cells of it.
 _RULE_REACH = 2
@@ -27,7 +30,7 @@ _RULE_REACH = 2
 
 def _jump_straight(node, d, goal, move_ok, irregular, offsets):
     """(jump point, steps) of the straight jump along move d that has just entered
-    ``node``, or (-1, steps) where it runs into a blocked move."""
+    ``node``, or (_NO_JUMP, steps) where it runs into a blocked move."""
     steps = 1
     across_a, across_b = _ACROSS[d, 0], _ACROSS[d, 1]
     while True:
@@ -40,7 +43,7 @@ def _jump_straight(node, d, goal, move_ok, irregular, offsets):
         if move_ok[across_b, node] and not move_ok[across_b, behind]:
             return node, steps
         if not move_ok[d, node]:
-            return -1, steps
+            return _NO_JUMP, steps
         node += offsets[d]
         steps += 1
 
@@ -76,7 +79,7 @@ def _offer_jumps(current, e, later, count, goal, move_ok, irregular, offsets, co
     node = current + offsets[e]
     if e < 4:
         node, steps = _jump_straight(node, e, goal, move_ok, irregular, offsets)
-        if node < 0:
+        if node == _NO_JUMP:
             return count
         return _offer(node, current, steps * costs[e], count, out)
     part_a, part_b = _PARTS[e - 4, 0], _PARTS[e - 4, 1]
@@ -85,21 +88,21 @@ def _offer_jumps(current, e, later, count, goal, move_ok, irregular, offsets, co
         diagonal_cost = steps * costs[e]
         if node == goal or irregular[node]:
             return _offer(node, current, diagonal_cost, count, out)
-        end_a, steps_a = -1, 0
+        end_a, steps_a = _NO_JUMP, 0
         if move_ok[part_a, node]:
             ahead = node + offsets[part_a]
             end_a, steps_a = _jump_straight(ahead, part_a, goal, move_ok, irregular, offsets)
-        end_b, steps_b = -1, 0
+        end_b, steps_b = _NO_JUMP, 0
         if move_ok[part_b, node]:
             ahead = node + offsets[part_b]
             end_b, steps_b = _jump_straight(ahead, part_b, goal, move_ok, irregular, offsets)
         # int(): in a pure-Python run numpy's bool + bool is a logical or.
-        found = int(end_a >= 0) + int(end_b >= 0)
+        found = int(end_a != _NO_JUMP) + int(end_b != _NO_JUMP)
         if found > 0 and count + found + 1 + later > search.MAX_OFFERS:
             return _offer(node, current, diagonal_cost, count, out)
-        if end_a >= 0:
+        if end_a != _NO_JUMP:
             count = _offer(end_a, current, diagonal_cost + steps_a * costs[part_a], count, out)
-        if end_b >= 0:
+        if end_b != _NO_JUMP:
             count = _offer(end_b, current, diagonal_cost + steps_b * costs[part_b], count, out)
         if not move_ok[e, node]:
             return count
