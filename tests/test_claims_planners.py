@@ -216,6 +216,8 @@ def test_the_path_runs_start_cell_centres_goal_without_repeating_a_point(planner
         assert (np.abs(np.diff(points, axis=0)).sum(axis=1) > 0).all()
         assert len(ss.getProblemDefinition().getSolutionPath().getStates()) == len(points)
         assert ss.getSolutionPlannerName() == planner.getName()
+        pdef = ss.getProblemDefinition()
+        assert pdef.hasExactSolution() and pdef.getSolutionDifference() == 0.0
 
 
 def test_statistics_count_the_cell_moves_in_the_papers_units():
@@ -235,6 +237,20 @@ def test_statistics_count_the_cell_moves_in_the_papers_units():
     jump = JumpAStar(si, resolution=1.0)  # jumps of two cells: 20 or 28 each
     assert solve(ss, jump)[0] == EXACT
     assert jump.stats.grid_cost == 3 * 14 + 4 * 10 and jump.stats.path_steps < 7
+    # Five diagonal moves count 70, not 10 sqrt(2) each (which would round to 71); beside
+    # an any-angle segment too.
+    from gridplan_ompl.planners.base import _grid_steps
+
+    cells = np.array([(0, 0), (5, 5), (11, 6), (11, 9)])
+    assert _grid_steps(cells[:, 0] * 12 + cells[:, 1], 12) == (
+        3,
+        round(5 * 14 + 10 * math.hypot(6, 1) + 3 * 10),
+    )
+    set_query(ss, (0, 0), (11, 5))
+    for planner_class in (GridAStar, ModifiedAStar, JumpPointSearch):
+        planner = planner_class(si, resolution=1.0)
+        assert solve(ss, planner)[0] == EXACT
+        assert (planner.stats.path_steps, planner.stats.grid_cost) == (11, 5 * 14 + 6 * 10)
 
 
 @pytest.mark.parametrize("planner_class", ALL_PLANNERS)

@@ -4,6 +4,7 @@ grids, on every MovingAI scenario line and on the lab with real FCL."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -203,6 +204,21 @@ def test_the_search_is_the_reference_theta_star(lazy, problem):
     else:
         assert status == EXACT
         assert path_cells(planner) == expected.path
+        assert planner.stats.path_steps == len(expected.path) - 1
+        assert planner.stats.grid_cost == papers_cost(expected.path)
+
+
+def papers_cost(path: list[tuple[int, int]]) -> int:
+    """SearchStats.grid_cost as documented: 10 per straight cell, 14 per diagonal one, 10
+    per cell of Euclidean length for a segment at any other angle; rounded once."""
+    total = 0.0
+    for (ai, aj), (bi, bj) in itertools.pairwise(path):
+        di, dj = abs(bi - ai), abs(bj - aj)
+        if min(di, dj) in (0, max(di, dj)):
+            total += 14 * min(di, dj) + 10 * (max(di, dj) - min(di, dj))
+        else:
+            total += 10 * math.hypot(di, dj)
+    return round(total)
 
 
 # Lazy Theta* re-parents expanded nodes that cannot see their parent on these grids
