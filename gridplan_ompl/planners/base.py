@@ -167,7 +167,7 @@ class GridPlanner(ob.Planner):
 
     # The solve, step by step ----------------------------------------------------------
 
-    def _warm_up(self) -> None:
+    def _warm_up(self) -> None:  # pragma: no mutate block
         """Run each compiled kernel a solve runs once, on at most 2 x 2 cells mid-grid.
 
         OMPL calls ``setup`` before a solve's time limit starts (SimpleSetup before each
