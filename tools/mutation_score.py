@@ -30,33 +30,41 @@ def main(modules: list[str]) -> int:
         for name, state in (
             line.strip().rsplit(": ", 1) for line in listing.splitlines() if "__mutmut_" in line
         )
-        if not modules or any(name.startswith(module + ".") for module in modules)
     }
-    equivalent = {
-        name: why
-        for name, why in config["tool"]["gridplan"]["equivalent-mutants"].items()
-        if not modules or any(name.startswith(module + ".") for module in modules)
-    }
+    lines, failed = report(status, config["tool"]["gridplan"]["equivalent-mutants"], modules)
+    print("\n".join(lines))
+    return 1 if failed else 0
+
+
+def report(
+    status: dict[str, str], equivalent: dict[str, str], modules: list[str]
+) -> tuple[list[str], bool]:
+    """The score lines of the mutants of ``modules`` (all when empty), given mutmut's
+    status of each mutant and the equivalent ones; and whether any survivor is neither
+    killed nor listed, or any listed mutant no longer survives."""
+
+    def covered(name: str) -> bool:
+        return not modules or any(name.startswith(module + ".") for module in modules)
+
+    status = {name: state for name, state in status.items() if covered(name)}
+    equivalent = {name: why for name, why in equivalent.items() if covered(name)}
     by_module: dict[str, Counter[str]] = {}
     for name, state in status.items():
         module = name.split(".x")[0]  # mutmut names a mutant module.x<function>__mutmut_<n>
         if state == "survived" and name in equivalent:
             state = "equivalent"
         by_module.setdefault(module, Counter())[state] += 1
-    for module, counts in sorted(by_module.items()):
-        print(f"{module}: {_score(counts)}")
-    print(f"all: {_score(sum(by_module.values(), Counter()))}")
+    lines = [f"{module}: {_score(counts)}" for module, counts in sorted(by_module.items())]
+    lines.append(f"all: {_score(sum(by_module.values(), Counter()))}")
     stale = sorted(name for name in equivalent if status.get(name) != "survived")
     unexplained = sorted(
         name
         for name, state in status.items()
         if state in ("survived", "no tests") and name not in equivalent
     )
-    for name in stale:
-        print(f"listed as equivalent but {status.get(name, 'absent')}: {name}")
-    for name in unexplained:
-        print(f"{status[name]}, not listed: {name}")
-    return 1 if stale or unexplained else 0
+    lines += [f"listed as equivalent but {status.get(name, 'absent')}: {name}" for name in stale]
+    lines += [f"{status[name]}, not listed: {name}" for name in unexplained]
+    return lines, bool(stale or unexplained)
 
 
 def _score(counts: Counter[str]) -> str:
