@@ -220,3 +220,49 @@ def test_a_planner_with_a_rule_of_its_own_searches_by_it():
         if ss.solve(10.0).getStatus() == ob.PlannerStatus.EXACT_SOLUTION:
             steps = np.abs(np.diff(planner.last_path, axis=0)).sum(axis=1)
             np.testing.assert_array_equal(steps, 1.0)
+
+
+def heap_invariants(state: search.SearchState) -> None:
+    """The open list is a binary heap in the documented order whose ``position`` index
+    names each node's slot (and -1 for every generated node not in it)."""
+    size = int(state.counters[search.HEAP_SIZE])
+    nodes = state.heap_node[:size]
+    np.testing.assert_array_equal(state.position[nodes], np.arange(size))
+    generated = state.generated_nodes[: state.generated]
+    outside = np.setdiff1d(generated, nodes)
+    np.testing.assert_array_equal(state.position[outside], -1)
+    f, h, seq = state.heap_key[:size].T
+    for child in range(1, size):
+        parent = (child - 1) // 2
+        # The documented order: least f (within 1e-9), then least h, then most recent.
+        if abs(f[child] - f[parent]) > 1e-9:
+            assert f[parent] < f[child]
+        else:
+            assert (h[parent], seq[parent]) < (h[child], seq[child])
+
+
+def test_the_open_list_stays_a_heap_indexed_by_position_after_every_expansion():
+    from gridplan_ompl.grid.directions import MOVE_COSTS, node_offsets
+
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        free = rng.random((25, 25)) >= 0.2
+        cells = np.argwhere(free)
+        start, goal = (tuple(int(v) for v in cells[k]) for k in rng.choice(len(cells), 2, False))
+        ss = array_setup(free, start, goal)
+        planner = GridAStar(ss.getSpaceInformation(), resolution=1.0)
+        ss.setPlanner(planner)
+        ss.solve(10.0)
+        graph = planner.search_graph()
+        ny = free.shape[1]
+        state = search.SearchState(free.size)
+        outcome, calls = search.RUNNING, 0
+        while outcome == search.RUNNING:
+            outcome = search.search_kernel(
+                None, graph.move_ok, np.zeros(0, dtype=np.bool_), node_offsets(ny), MOVE_COSTS,
+                start[0] * ny + start[1], goal[0] * ny + goal[1], ny, search.OCTILE, 1,
+                state.arrays,
+            )  # fmt: skip
+            heap_invariants(state)
+            calls += 1
+        assert calls == state.expanded == planner.stats.expanded > 20
