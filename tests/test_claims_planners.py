@@ -88,6 +88,8 @@ def test_each_failing_query_gets_its_status_and_a_log_line(planner_class, capfd,
             ob.PlannerStatus.INVALID_GOAL: "the goal is invalid or out of bounds",
         }.get(expected, "")
         assert message in log, (name, log)
+        # An exhausted search is news, not a warning: INFO (stdout); the others warn.
+        assert message in (captured.out if expected == INFEASIBLE else captured.err), name
         assert "Traceback" not in log
         assert planner.last_path is None
     assert planner.stats.expanded == 0 and len(planner.expanded_cells()) == 0
