@@ -65,6 +65,14 @@ def informed():
     ou.setLogLevel(ou.LOG_WARN)
 
 
+def logged(output: str, level: str, planner, message: str) -> bool:
+    """Does OMPL's ``output`` hold the line ``level: <planner>: message``, exactly?"""
+    return any(
+        head.strip() == level and rest.strip() == f"{planner.getName()}: {message}"
+        for head, _, rest in (line.partition(":") for line in output.splitlines())
+    )
+
+
 @pytest.mark.parametrize("planner_class", ALL_PLANNERS)
 def test_each_failing_query_gets_its_status_and_a_log_line(planner_class, capfd, informed):
     free = np.ones((6, 5), dtype=bool)
@@ -87,9 +95,12 @@ def test_each_failing_query_gets_its_status_and_a_log_line(planner_class, capfd,
             INFEASIBLE: "no path found (reachable cells exhausted)",
             ob.PlannerStatus.INVALID_GOAL: "the goal is invalid or out of bounds",
         }.get(expected, "")
-        assert message in log, (name, log)
         # An exhausted search is news, not a warning: INFO (stdout); the others warn.
-        assert message in (captured.out if expected == INFEASIBLE else captured.err), name
+        if message:
+            stream, level = (
+                (captured.out, "Info") if expected == INFEASIBLE else (captured.err, "Warning")
+            )
+            assert logged(stream, level, planner, message), (name, log)
         assert "Traceback" not in log
         assert planner.last_path is None
     assert planner.stats.expanded == 0 and len(planner.expanded_cells()) == 0
@@ -123,9 +134,11 @@ def test_a_start_or_goal_whose_neighbouring_cells_are_all_refused_is_invalid(cap
     far, near = (2.5, 2.5), (6.5, 5.5)  # near: next to the blocked cell
     capfd.readouterr()
     assert solve_between(ss, planner, near, far) == ob.PlannerStatus.INVALID_START
-    assert "the start reaches no free grid cell" in capfd.readouterr().err
+    message = "the start reaches no free grid cell"
+    assert logged(capfd.readouterr().err, "Warning", planner, message)
     assert solve_between(ss, planner, far, near) == ob.PlannerStatus.INVALID_GOAL
-    assert "the goal reaches no free grid cell" in capfd.readouterr().err
+    message = "the goal reaches no free grid cell"
+    assert logged(capfd.readouterr().err, "Warning", planner, message)
     assert solve_between(ss, planner, far, (10.5, 2.5)) == EXACT
 
 
