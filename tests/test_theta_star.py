@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
+from ompl import util as ou
 
 from gridplan_ompl import ModifiedAStar, ThetaStar, load_scenarios, make_setup
 from gridplan_ompl.trajectory.inputs import path_points
@@ -321,6 +322,63 @@ def test_a_failing_segment_keeps_the_cells_halving_gives(posts):
     assert status == EXACT and planner.repaired_segments == 1
     assert path_cells(planner) == expected
     assert ss.getSolutionPath().check()
+
+
+def test_a_failing_later_segment_is_split_along_its_own_cells(capfd):
+    """Around a corner the path has two segments; a post on the second (off every move
+    between neighbouring cells) makes only that one fail: the first is kept, the second
+    becomes the halving of its own cells, and OMPL's debug log says so."""
+    free = np.zeros((20, 12), dtype=bool)
+    free[:, :3] = free[16:, :] = True  # an L: a corridor along the bottom, then up
+    start, goal = (0, 1), (18, 10)
+    plain = array_setup(free, start, goal)
+    first = ThetaStar(plain.getSpaceInformation(), resolution=1.0)
+    assert solve(plain, first)[0] == EXACT
+    corner_path = path_cells(first)
+    assert len(corner_path) == 3
+    a, b = np.array(corner_path[1]) + 0.5, np.array(corner_path[2]) + 0.5
+    moves = [
+        (np.array((i, j)) + 0.5, np.array((i + di, j + dj)) + 0.5)
+        for i, j in np.argwhere(free).tolist()
+        for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1))
+        if 0 <= i + di < 20 and 0 <= j + dj < 12 and free[i + di, j + dj]
+    ]
+
+    def clearance(point):
+        """Distance from ``point`` to the nearest move between neighbouring centres."""
+        gaps = []
+        for p, q in moves:
+            t = np.clip((point - p) @ (q - p) / ((q - p) @ (q - p)), 0.0, 1.0)
+            gaps.append(np.linalg.norm(point - (p + t * (q - p))))
+        return min(gaps)
+
+    post = next(
+        point for t in np.linspace(0.3, 0.7, 41) if clearance(point := a + t * (b - a)) > 0.07
+    )
+    ss = array_setup(free, start, goal, posts=post[None], post_radius=0.05)
+    ss.setup()
+    si = ss.getSpaceInformation()
+
+    def motion_ok(c, d) -> bool:
+        sc, sd = si.allocState(), si.allocState()
+        sc[0], sc[1], sd[0], sd[1] = c[0] + 0.5, c[1] + 0.5, d[0] + 0.5, d[1] + 0.5
+        return si.checkMotion(sc, sd)
+
+    second, failed = repaired(sight_line_cells(corner_path[1], corner_path[2]), motion_ok)
+    assert failed and motion_ok(corner_path[0], corner_path[1])
+    planner = ThetaStar(si, resolution=1.0)
+    ou.setLogLevel(ou.LOG_DEBUG)
+    try:
+        capfd.readouterr()
+        assert solve(ss, planner)[0] == EXACT
+        log = capfd.readouterr().out
+    finally:
+        ou.setLogLevel(ou.LOG_WARN)
+    assert planner.repaired_segments == 1
+    assert path_cells(planner) == corner_path[:2] + second[1:]
+    assert ss.getSolutionPath().check()
+    line = "ThetaStar: 1 segment(s) failed checkMotion and were split along their cells"
+    assert line in [text.partition(":")[2].strip() for text in log.splitlines()]
 
 
 def test_by_default_theta_star_is_lazy_with_a_bool_record_and_no_repairs_yet():
