@@ -30,7 +30,7 @@ from gridplan_ompl.planners.jump_astar import frontier_cells, key_cells
 from gridplan_ompl.planners.jump_point_search import cells_between, irregular_cells
 from gridplan_ompl.planners.theta_star import line_of_sight, sight_line_cells
 
-from .gridworld import EXACT, INFEASIBLE, array_setup, set_query, solve
+from .gridworld import EXACT, INFEASIBLE, ArrayChecker, array_setup, set_query, solve
 
 ALL_PLANNERS = (GridAStar, ModifiedAStar, JumpAStar, JumpPointSearch, ThetaStar)
 
@@ -104,6 +104,33 @@ def test_each_failing_query_gets_its_status_and_a_log_line(planner_class, capfd,
         assert "Traceback" not in log
         assert planner.last_path is None
     assert planner.stats.expanded == 0 and len(planner.expanded_cells()) == 0
+
+
+class MiscountingChecker(ArrayChecker):
+    """Answers batches of more than ten states with one answer too few."""
+
+    def are_valid(self, points: np.ndarray) -> np.ndarray:
+        valid = np.array([self.free[int(x), int(y)] for x, y in points])
+        return valid[:-1] if len(points) > 10 else valid
+
+
+@pytest.mark.parametrize("planner_class", ALL_PLANNERS)
+def test_an_error_inside_a_solve_is_a_crash_with_its_traceback_in_the_log(planner_class, capfd):
+    """An exception escaping into OMPL would abort a whole Benchmark: the solve reports
+    CRASH and logs the exception, then its traceback (OMPL cuts a message at 1 KB)."""
+    ss = array_setup(np.ones((6, 6), dtype=bool), (0, 0), (5, 5))
+    si = ss.getSpaceInformation()
+    ss.setStateValidityChecker(MiscountingChecker(si, np.ones((6, 6), dtype=bool)))
+    planner = planner_class(si, resolution=1.0)
+    ss.setPlanner(planner)
+    capfd.readouterr()
+    assert ss.solve(10.0).getStatus() == ob.PlannerStatus.CRASH
+    err = capfd.readouterr().err
+    message = (
+        "GridplanInputError: the validity checker's are_valid returned shape (35,) for 36 "
+        "queries; it must return one bool per query"
+    )
+    assert f"Error:   {planner.getName()}: {message}\nTraceback (most recent call last):" in err
 
 
 @pytest.mark.parametrize("planner_class", ALL_PLANNERS)

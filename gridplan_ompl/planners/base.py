@@ -149,8 +149,11 @@ class GridPlanner(ob.Planner):
         # An exception escaping into OMPL would abort a whole Benchmark: report a crash.
         try:
             return ob.PlannerStatus(self._solve(ptc))
-        except Exception:
-            ou.OMPL_ERROR(f"{self.getName()}: {traceback.format_exc()}")
+        except Exception as error:
+            # OMPL's console cuts a message at 1 KB: the exception first, then its trace.
+            ou.OMPL_ERROR(
+                f"{self.getName()}: {type(error).__name__}: {error}\n{traceback.format_exc()}"
+            )
             return ob.PlannerStatus(ob.PlannerStatus.CRASH)
 
     # Results beyond OMPL's ------------------------------------------------------------
