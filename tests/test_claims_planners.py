@@ -94,14 +94,14 @@ def test_each_failing_query_gets_its_status_and_a_log_line(planner_class, capfd,
         log = captured.out + captured.err
         message = {
             INFEASIBLE: "no path found (reachable cells exhausted)",
+            ob.PlannerStatus.INVALID_START: "the start state is invalid or out of bounds",
             ob.PlannerStatus.INVALID_GOAL: "the goal is invalid or out of bounds",
-        }.get(expected, "")
+        }[expected]
         # An exhausted search is news, not a warning: INFO (stdout); the others warn.
-        if message:
-            stream, level = (
-                (captured.out, "Info") if expected == INFEASIBLE else (captured.err, "Warning")
-            )
-            assert logged(stream, level, planner, message), (name, log)
+        stream, level = (
+            (captured.out, "Info") if expected == INFEASIBLE else (captured.err, "Warning")
+        )
+        assert logged(stream, level, planner, message), (name, log)
         assert "Traceback" not in log
         assert planner.last_path is None
     assert planner.stats.expanded == 0 and len(planner.expanded_cells()) == 0
@@ -141,11 +141,13 @@ def test_only_a_single_goal_state_is_understood(planner_class, capfd):
     goals = ob.GoalStates(si)  # several goal states (it has a getState(index) too)
     goals.addState(state(si, 4.5, 4.5))
     ss.getProblemDefinition().setGoal(goals)
-    ss.setPlanner(planner_class(si, resolution=1.0))
+    planner = planner_class(si, resolution=1.0)
+    ss.setPlanner(planner)
     capfd.readouterr()
     assert ss.solve(5.0).getStatus() == ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE
     log = capfd.readouterr().err
-    assert "the goal must be a single goal state" in log and "Traceback" not in log
+    assert logged(log, "Error", planner, "the goal must be a single goal state")
+    assert "Traceback" not in log
 
 
 def test_a_start_or_goal_whose_neighbouring_cells_are_all_refused_is_invalid(capfd):
