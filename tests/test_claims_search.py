@@ -266,3 +266,18 @@ def test_the_open_list_stays_a_heap_indexed_by_position_after_every_expansion():
             heap_invariants(state)
             calls += 1
         assert calls == state.expanded == planner.stats.expanded > 20
+
+
+def test_search_arrays_have_the_types_the_compiled_loop_is_cached_for():
+    """One compiled (and cached) search loop serves every planner: arrays of other types
+    would make numba compile another. They also set the memory per node: 57 bytes."""
+    state = search.SearchState(10)
+    dtypes = [array.dtype for array in state.arrays]
+    assert dtypes == [
+        np.float64, np.int64, np.bool_, np.int32, np.int32, np.float64, np.int32, np.int32,
+        np.int64,
+    ]  # fmt: skip
+    assert [array.shape for array in state.arrays] == [(10,)] * 5 + [(10, 3)] + [(10,)] * 2 + [(4,)]
+    assert sum(array.nbytes for array in state.arrays[:-1]) == 57 * 10
+    assert np.isinf(state.g).all() and (state.parent == -1).all() and not state.closed.any()
+    assert (state.position == -1).all() and not state.counters.any()
