@@ -281,3 +281,33 @@ def test_search_arrays_have_the_types_the_compiled_loop_is_cached_for():
     assert sum(array.nbytes for array in state.arrays[:-1]) == 57 * 10
     assert np.isinf(state.g).all() and (state.parent == -1).all() and not state.closed.any()
     assert (state.position == -1).all() and not state.counters.any()
+
+
+def test_a_reset_search_leaves_the_arrays_of_a_fresh_one():
+    """Arrays reused after ``reset`` end a search exactly as fresh arrays do: the entries
+    the last search wrote are restored, everywhere, not only where the new one looks."""
+    from gridplan_ompl.grid.directions import MOVE_COSTS, node_offsets
+
+    rng = np.random.default_rng(5)
+    free = rng.random((20, 20)) >= 0.15
+    cells = np.argwhere(free)
+    ss = array_setup(free, tuple(cells[0]), tuple(cells[-1]))
+    planner = GridAStar(ss.getSpaceInformation(), resolution=1.0)
+    ss.setPlanner(planner)
+    ss.solve(10.0)
+    graph, ny = planner.search_graph(), free.shape[1]
+
+    def run(state, start, goal):
+        args = (graph.move_ok, np.zeros(0, dtype=np.bool_), node_offsets(ny), MOVE_COSTS)
+        start, goal = start[0] * ny + start[1], goal[0] * ny + goal[1]
+        search.search_kernel(None, *args, start, goal, ny, search.OCTILE, 10**6, state.arrays)
+
+    reused, fresh = search.SearchState(free.size), search.SearchState(free.size)
+    run(reused, tuple(cells[0]), tuple(cells[-1]))  # a long search first
+    reused.reset()
+    near = tuple(cells[len(cells) // 2]), tuple(cells[len(cells) // 2 + 3])
+    run(reused, *near)
+    run(fresh, *near)
+    for name in ("g", "parent", "closed", "position"):
+        np.testing.assert_array_equal(getattr(reused, name), getattr(fresh, name), name)
+    assert reused.expanded == fresh.expanded and reused.generated == fresh.generated
