@@ -129,7 +129,6 @@ class SearchState:
     """
 
     def __init__(self, node_count: int) -> None:
-        self.node_count = node_count
         self.g = np.full(node_count, np.inf)
         self.parent = np.full(node_count, -1, dtype=np.int64)
         self.closed = np.zeros(node_count, dtype=np.bool_)
