@@ -335,6 +335,16 @@ def test_expanded_cells_are_the_expanded_nodes_centres_sorted_and_clear_forgets_
     assert planner.last_path is None and planner.stats.expanded == 0
 
 
+def test_a_planner_built_with_defaults_has_the_documented_settings():
+    si = array_setup(np.ones((4, 4), dtype=bool), (0, 0), (3, 3)).getSpaceInformation()
+    for planner_class in ALL_PLANNERS:
+        planner = planner_class(si)
+        assert planner.resolution == 0.05 and planner.getName() == planner_class.__name__
+        assert planner.heuristic == ("euclidean" if planner_class is ThetaStar else "octile")
+    named = GridAStar(si, resolution=0.5, heuristic="paper", name="A* at 50 cm")
+    assert (named.resolution, named.heuristic, named.getName()) == (0.5, "paper", "A* at 50 cm")
+
+
 def test_the_paper_heuristic_is_half_manhattan_for_grid_astar_euclidean_for_the_others():
     free = random_free(3, shape=(20, 16), blocked=0.2)
     free[0, 0] = free[19, 15] = True
