@@ -341,8 +341,9 @@ def test_a_planner_built_with_defaults_has_the_documented_settings():
         planner = planner_class(si)
         assert planner.resolution == 0.05 and planner.getName() == planner_class.__name__
         assert planner.heuristic == ("euclidean" if planner_class is ThetaStar else "octile")
-    named = GridAStar(si, resolution=0.5, heuristic="paper", name="A* at 50 cm")
-    assert (named.resolution, named.heuristic, named.getName()) == (0.5, "paper", "A* at 50 cm")
+    given = GridAStar(si, resolution=0.5, heuristic="paper")
+    given.setName("A* at 50 cm")
+    assert (given.resolution, given.heuristic, given.getName()) == (0.5, "paper", "A* at 50 cm")
 
 
 def test_the_paper_heuristic_is_half_manhattan_for_grid_astar_euclidean_for_the_others():

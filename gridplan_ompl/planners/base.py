@@ -90,13 +90,10 @@ class GridPlanner(ob.Planner):
     expansion_rule: search.ExpansionRule | None
 
     def __init__(
-        self,
-        si: ob.SpaceInformation,
-        resolution: float = 0.05,
-        heuristic: str = "octile",
-        name: str | None = None,
+        self, si: ob.SpaceInformation, resolution: float = 0.05, heuristic: str = "octile"
     ) -> None:
-        super().__init__(si, name or type(self).__name__)
+        # Named after its class; OMPL's setName renames an instance.
+        super().__init__(si, type(self).__name__)
         # Validate the grid now, so a bad resolution fails here rather than inside solve().
         self.resolution = GridSpec.from_space(si.getStateSpace(), resolution).resolution
         if heuristic == "paper":
