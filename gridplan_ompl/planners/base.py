@@ -89,9 +89,8 @@ class GridPlanner(ob.Planner):
     # search.SINGLE_STEPS or a search.ExpansionRule; each subclass sets its own.
     expansion_rule: search.ExpansionRule | None
 
-    def __init__(
-        self, si: ob.SpaceInformation, resolution: float = 0.05, heuristic: str = "octile"
-    ) -> None:
+    # The defaults are each subclass's, which always passes both.
+    def __init__(self, si: ob.SpaceInformation, resolution: float, heuristic: str) -> None:
         # Named after its class; OMPL's setName renames an instance.
         super().__init__(si, type(self).__name__)
         # Validate the grid now, so a bad resolution fails here rather than inside solve().
