@@ -27,6 +27,7 @@ from gridplan_ompl import (
 from gridplan_ompl.grid.directions import DIRECTIONS, MOVE_COSTS, node_offsets
 from gridplan_ompl.grid.moves import neighbour
 from gridplan_ompl.planners import search
+from gridplan_ompl.planners.base import SearchStats
 from gridplan_ompl.planners.jump_astar import frontier_cells, key_cells
 from gridplan_ompl.planners.jump_point_search import cells_between, irregular_cells
 from gridplan_ompl.planners.theta_star import line_of_sight, sight_line_cells
@@ -341,6 +342,9 @@ def test_a_planner_built_with_defaults_has_the_documented_settings():
         planner = planner_class(si)
         assert planner.resolution == 0.05 and planner.getName() == planner_class.__name__
         assert planner.heuristic == ("euclidean" if planner_class is ThetaStar else "octile")
+        # Before any solve: no statistics, no path, no expanded cells, no graph.
+        assert planner.stats == SearchStats() and planner.last_path is None
+        assert planner.expanded_cells().shape == (0, 2) and planner.search_graph() is None
     given = GridAStar(si, resolution=0.5, heuristic="paper")
     given.setName("A* at 50 cm")
     assert (given.resolution, given.heuristic, given.getName()) == (0.5, "paper", "A* at 50 cm")
