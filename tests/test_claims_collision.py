@@ -16,7 +16,7 @@ import pytest
 import trimesh
 from ompl import base as ob
 
-from gridplan_ompl import load_robot
+from gridplan_ompl import GridplanInputError, load_robot
 from gridplan_ompl.collision import CollisionModel, FclValidityChecker
 
 # Rotations (degrees about x, y) and places of the solids; each is the convex hull of
@@ -81,7 +81,7 @@ class FclReference:
 
     def __init__(self, mesh: trimesh.Trimesh, radius: float, band: tuple[float, float]):
         bvh = fcl.BVHModel()
-        bvh.beginModel(len(mesh.vertices), len(mesh.faces))
+        bvh.beginModel(len(mesh.faces), len(mesh.vertices))
         bvh.addSubModel(mesh.vertices.astype(float), mesh.faces.astype(np.int32))
         bvh.endModel()
         self.scene = fcl.CollisionObject(bvh, fcl.Transform())
@@ -315,3 +315,12 @@ def test_the_checkers_clearance_is_the_models_at_the_states_position(model, poin
     for x, y in free.tolist():
         state[0], state[1] = x, y
         assert checker.clearance(state) == model.clearance(x, y) > 0
+
+
+def test_the_model_keeps_its_robot_and_margin_and_refuses_a_negative_margin(scene, turtlebot):
+    model = CollisionModel(scene, turtlebot, safety_margin=0.02)
+    assert model.robot is turtlebot and model.safety_margin == 0.02
+    assert model.radius == turtlebot.radius + 0.02
+    message = r"^safety margin \(m\) must be a finite number >= 0, got -0.01$"
+    with pytest.raises(GridplanInputError, match=message):
+        CollisionModel(scene, turtlebot, safety_margin=-0.01)

@@ -56,7 +56,7 @@ class CollisionModel:
         self._z = (band[0] + band[1]) / 2
 
         bvh = fcl.BVHModel()
-        bvh.beginModel(len(mesh.vertices), len(mesh.faces))
+        bvh.beginModel(len(mesh.faces), len(mesh.vertices))
         bvh.addSubModel(
             np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int32)
         )
