@@ -321,6 +321,8 @@ def test_the_model_keeps_its_robot_and_margin_and_refuses_a_negative_margin(scen
     model = CollisionModel(scene, turtlebot, safety_margin=0.02)
     assert model.robot is turtlebot and model.safety_margin == 0.02
     assert model.radius == turtlebot.radius + 0.02
+    assert model.fcl_queries == 0  # counts FCL's queries from the start
+    assert model.is_valid(-1.0, -1.0) and model.fcl_queries == 1
     message = r"^safety margin \(m\) must be a finite number >= 0, got -0.01$"
     with pytest.raises(GridplanInputError, match=message):
         CollisionModel(scene, turtlebot, safety_margin=-0.01)
