@@ -326,3 +326,18 @@ def test_the_model_keeps_its_robot_and_margin_and_refuses_a_negative_margin(scen
     message = r"^safety margin \(m\) must be a finite number >= 0, got -0.01$"
     with pytest.raises(GridplanInputError, match=message):
         CollisionModel(scene, turtlebot, safety_margin=-0.01)
+
+
+def test_a_mesh_without_triangles_or_with_an_open_part_is_refused_by_name():
+    from gridplan_ompl.collision.solids import solid_labels
+
+    empty = trimesh.Trimesh(np.zeros((0, 3)), np.zeros((0, 3), dtype=int), process=False)
+    with pytest.raises(GridplanInputError, match=r"^world mesh holds no triangles$"):
+        solid_labels(empty)
+    with pytest.raises(GridplanInputError, match=r"^lab\.stl holds no triangles$"):
+        solid_labels(empty, "lab.stl")
+    one_triangle = trimesh.Trimesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]], process=False)
+    with pytest.raises(GridplanInputError, match=r"^world mesh: 1 of 1 components are not "):
+        solid_labels(one_triangle)
+    labels = solid_labels(trimesh.util.concatenate(SOLIDS))
+    assert labels.max() + 1 == len(SOLIDS)
