@@ -84,6 +84,31 @@ class PostsChecker(ArrayChecker):
         return inside & self.free[np.clip(i, 0, nx - 1), np.clip(j, 0, ny - 1)]
 
 
+def parse_drawn_map(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
+    """(free[x, y], start, goal) of a map drawn with y increasing upwards (# blocked, S the
+    start, G the goal; the top line is the highest y)."""
+    rows = [line.strip() for line in text.strip().splitlines()][::-1]
+    free = np.array([[row[x] != "#" for row in rows] for x in range(len(rows[0]))])
+    marks = {row[x]: (x, y) for y, row in enumerate(rows) for x in range(len(row))}
+    return free, marks["S"], marks["G"]
+
+
+def path_cells(planner) -> list[tuple[int, int]]:
+    """The unit cells of a grid planner's last path (its waypoints are cell centres)."""
+    return [(int(x), int(y)) for x, y in np.floor(planner.last_path).tolist()]
+
+
+def assert_searched_as(planner, status, expanded: int, generated: int, cells) -> None:
+    """The planner's last solve expanded and generated what a reference did, and ended
+    with its path's cells (``cells``), or infeasible where it found none (None)."""
+    assert (planner.stats.expanded, planner.stats.generated) == (expanded, generated)
+    if cells is None:
+        assert status == INFEASIBLE
+    else:
+        assert status == EXACT
+        assert path_cells(planner) == cells
+
+
 def array_setup(
     free: np.ndarray,
     start: tuple[int, int],

@@ -22,7 +22,7 @@ from ompl import base as ob
 from gridplan_ompl import GridAStar, JumpAStar, ModifiedAStar
 from gridplan_ompl.planners import search
 
-from .gridworld import array_setup
+from .gridworld import array_setup, parse_drawn_map
 from .reference_astar import (
     DOCUMENTED,
     MOVES,
@@ -71,14 +71,6 @@ GRIDS = {
         S#...#...#
     """,
 }
-
-
-def parse(text: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
-    """(free[x, y], start, goal) of a map drawn with y increasing upwards."""
-    rows = [line.strip() for line in text.strip().splitlines()][::-1]
-    free = np.array([[row[x] != "#" for row in rows] for x in range(len(rows[0]))])
-    marks = {row[x]: (x, y) for y, row in enumerate(rows) for x in range(len(row))}
-    return free, marks["S"], marks["G"]
 
 
 # Every order of the eight moves a refactor might pick would do; these few stand for them.
@@ -134,7 +126,7 @@ def assert_same_search(planner_class, free, start, goal, expected: Result, heuri
 @pytest.mark.parametrize("planner_class", PLANNERS)
 @pytest.mark.parametrize("grid", GRIDS)
 def test_expanded_and_generated_counts_equal_the_reference_search(planner_class, grid):
-    free, start, goal = parse(GRIDS[grid])
+    free, start, goal = parse_drawn_map(GRIDS[grid])
     results = reference_for_any_order(planner_class, free, start, goal)
     assert len(results) == 1  # the count is the tie-break's, not the move order's
     assert_same_search(planner_class, free, start, goal, results.pop())
@@ -142,7 +134,7 @@ def test_expanded_and_generated_counts_equal_the_reference_search(planner_class,
 
 @pytest.mark.parametrize("planner_class", PLANNERS)
 def test_the_grids_tell_every_other_tie_break_apart(planner_class):
-    grids = [parse(text) for text in GRIDS.values()]
+    grids = [parse_drawn_map(text) for text in GRIDS.values()]
     documented = [reference(planner_class, *grid).expanded for grid in grids]
     for tie_break in TIE_BREAKS:
         if tie_break != DOCUMENTED:
@@ -210,7 +202,7 @@ def test_a_planner_with_a_rule_of_its_own_searches_by_it():
     rule = FourConnectedAStar.expansion_rule
     assert rule.function is four_neighbours and rule.__doc__ == four_neighbours.__doc__
     for text in GRIDS.values():
-        free, start, goal = parse(text)
+        free, start, goal = parse_drawn_map(text)
         rules = MoveRules(free, corner_cutting=False, order=MOVES[:4])
         expected = astar(start, goal, rules.single_steps, octile)
         assert_same_search(FourConnectedAStar, free, start, goal, expected)

@@ -20,6 +20,7 @@ from .gridworld import (
     INFEASIBLE,
     MOVINGAI,
     array_setup,
+    assert_searched_as,
     graph_dijkstra_length,
     movingai_queries,
     occupancy_problems,
@@ -177,16 +178,8 @@ def assert_reference_search(free, start, goal, posts=None):
     status, _ = solve(ss, planner)
     allowed, irregular = reference_problem(ss, planner, free)
     expected = jump_point_search(allowed, irregular, start, goal)
-    assert (planner.stats.expanded, planner.stats.generated) == (
-        expected.expanded,
-        expected.generated,
-    )
-    if expected.jump_points is None:
-        assert status == INFEASIBLE
-    else:
-        assert status == EXACT
-        cells = [(int(x), int(y)) for x, y in np.floor(planner.last_path).tolist()]
-        assert cells == single_moves(expected.jump_points)
+    cells = None if expected.jump_points is None else single_moves(expected.jump_points)
+    assert_searched_as(planner, status, expected.expanded, expected.generated, cells)
     return expected
 
 

@@ -21,10 +21,13 @@ from .gridworld import (
     MOVINGAI,
     PostsChecker,
     array_setup,
+    assert_searched_as,
     dense,
     dijkstra_length,
     movingai_queries,
     occupancy_problems,
+    parse_drawn_map,
+    path_cells,
     read_movingai_map,
     set_query,
     solve,
@@ -181,8 +184,14 @@ def test_stats_count_segments_and_their_length_in_the_papers_units():
     assert planner.stats.grid_cost == round(10 * math.hypot(24, 9))
 
 
-def path_cells(planner) -> list[tuple[int, int]]:
-    return [(int(x), int(y)) for x, y in np.floor(planner.last_path).tolist()]
+def assert_reference_search(free, start, goal, lazy: bool):
+    """Solve with ThetaStar; its counts and path equal the reference's, which it returns."""
+    expected = theta_star(MoveRules(free, corner_cutting=False), start, goal, lazy)
+    ss = array_setup(free, start, goal)
+    planner = ThetaStar(ss.getSpaceInformation(), resolution=1.0, lazy=lazy)
+    status, _ = solve(ss, planner)
+    assert_searched_as(planner, status, expected.expanded, expected.generated, expected.path)
+    return planner, expected
 
 
 @pytest.mark.parametrize("lazy", [True, False])
@@ -191,20 +200,8 @@ def path_cells(planner) -> list[tuple[int, int]]:
 def test_the_search_is_the_reference_theta_star(lazy, problem):
     """Expanded and generated counts and the path equal an independent Theta* (or Lazy
     Theta*) written from the docstrings (tests/reference_theta.py)."""
-    free, start, goal = problem
-    expected = theta_star(MoveRules(free, corner_cutting=False), start, goal, lazy)
-    ss = array_setup(free, start, goal)
-    planner = ThetaStar(ss.getSpaceInformation(), resolution=1.0, lazy=lazy)
-    status, _ = solve(ss, planner)
-    assert (planner.stats.expanded, planner.stats.generated) == (
-        expected.expanded,
-        expected.generated,
-    )
-    if expected.path is None:
-        assert status == INFEASIBLE
-    else:
-        assert status == EXACT
-        assert path_cells(planner) == expected.path
+    planner, expected = assert_reference_search(*problem, lazy)
+    if expected.path is not None:
         assert planner.stats.path_steps == len(expected.path) - 1
         assert planner.stats.grid_cost == papers_cost(expected.path)
 
@@ -257,19 +254,9 @@ REPARENTING_GRIDS = [
 @pytest.mark.parametrize("lazy", [True, False])
 @pytest.mark.parametrize("text", REPARENTING_GRIDS)
 def test_lazy_theta_star_reparents_as_the_reference_does(lazy, text):
-    rows = [line.strip() for line in text.strip().splitlines()][::-1]
-    free = np.array([[row[x] != "#" for row in rows] for x in range(len(rows[0]))])
-    marks = {row[x]: (x, y) for y, row in enumerate(rows) for x in range(len(row))}
-    expected = theta_star(MoveRules(free, corner_cutting=False), marks["S"], marks["G"], lazy)
+    _, expected = assert_reference_search(*parse_drawn_map(text), lazy)
+    assert expected.path is not None
     assert expected.reparented > 0 if lazy else expected.reparented == 0
-    ss = array_setup(free, marks["S"], marks["G"])
-    planner = ThetaStar(ss.getSpaceInformation(), resolution=1.0, lazy=lazy)
-    assert solve(ss, planner)[0] == EXACT
-    assert (planner.stats.expanded, planner.stats.generated) == (
-        expected.expanded,
-        expected.generated,
-    )
-    assert path_cells(planner) == expected.path
 
 
 def test_sight_line_cells_are_the_cells_the_segment_walks_as_integers():
@@ -281,6 +268,17 @@ def test_sight_line_cells_are_the_cells_the_segment_walks_as_integers():
         cells = planner_cells(a[0] * ny + a[1], b[0] * ny + b[1], ny, node_offsets(ny))
         assert cells.dtype.kind == "i"
         assert [divmod(int(c), ny) for c in cells] == sight_line_cells(a, b)
+
+
+def centres_motion(si):
+    """``checkMotion`` between the centres of two unit cells, as a function of the cells."""
+
+    def motion_ok(a, b) -> bool:
+        sa, sb = si.allocState(), si.allocState()
+        sa[0], sa[1], sb[0], sb[1] = a[0] + 0.5, a[1] + 0.5, b[0] + 0.5, b[1] + 0.5
+        return si.checkMotion(sa, sb)
+
+    return motion_ok
 
 
 # Posts on the segment between the centres of cells (0, 0) and (19, 3), off every move
@@ -302,11 +300,7 @@ def test_a_failing_segment_keeps_the_cells_halving_gives(posts):
     si = ss.getSpaceInformation()
     assert isinstance(si.getStateValidityChecker(), PostsChecker)
 
-    def motion_ok(a, b) -> bool:
-        sa, sb = si.allocState(), si.allocState()
-        sa[0], sa[1], sb[0], sb[1] = a[0] + 0.5, a[1] + 0.5, b[0] + 0.5, b[1] + 0.5
-        return si.checkMotion(sa, sb)
-
+    motion_ok = centres_motion(si)
     # The posts break no move between neighbouring cells: the grid sees start to goal.
     assert all(
         motion_ok((i, j), (i + di, j + dj))
@@ -359,11 +353,7 @@ def test_a_failing_later_segment_is_split_along_its_own_cells(capfd):
     ss.setup()
     si = ss.getSpaceInformation()
 
-    def motion_ok(c, d) -> bool:
-        sc, sd = si.allocState(), si.allocState()
-        sc[0], sc[1], sd[0], sd[1] = c[0] + 0.5, c[1] + 0.5, d[0] + 0.5, d[1] + 0.5
-        return si.checkMotion(sc, sd)
-
+    motion_ok = centres_motion(si)
     second, failed = repaired(sight_line_cells(corner_path[1], corner_path[2]), motion_ok)
     assert failed and motion_ok(corner_path[0], corner_path[1])
     planner = ThetaStar(si, resolution=1.0)
