@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import time
 from fractions import Fraction
 
 import numpy as np
@@ -268,18 +267,15 @@ def test_the_path_runs_start_cell_centres_goal_without_repeating_a_point(planner
 
 @pytest.mark.parametrize("planner_class", ALL_PLANNERS)
 def test_the_recorded_times_lie_within_the_solve(planner_class):
-    """validity_time and search_time are parts of the solve's own duration (a relation
-    between times, not a bound on one)."""
+    """validity_time and search_time are parts of the solve OMPL timed itself: a relation
+    between the planner's timings and OMPL's, read from both (the test reads no clock)."""
     ss = array_setup(np.ones((12, 12), dtype=bool), (0, 0), (11, 7))
     planner = planner_class(ss.getSpaceInformation(), resolution=1.0)
     ss.setPlanner(planner)
-    ss.setup()
-    started = time.perf_counter()
     assert ss.solve(10.0).getStatus() == EXACT
-    elapsed = time.perf_counter() - started
     stats = planner.stats
     assert stats.validity_time > 0 and stats.search_time > 0
-    assert stats.validity_time + stats.search_time <= elapsed
+    assert stats.validity_time + stats.search_time <= ss.getLastPlanComputationTime()
 
 
 def test_statistics_count_the_cell_moves_in_the_papers_units():
