@@ -139,16 +139,24 @@ def test_validity_is_fcl_contact_or_containment_of_the_centre(model, reference, 
     np.testing.assert_array_equal([model.is_valid(x, y) for x, y in points.tolist()], expected)
 
 
+def band_part(
+    vertices: np.ndarray, faces: np.ndarray, band: tuple[float, float]
+) -> tuple[np.ndarray, np.ndarray]:
+    """The triangles' parts between the heights ``band``, by trimesh's slicing (which drops
+    a part that only touches the band)."""
+    for normal, height in (((0, 0, 1), band[0]), ((0, 0, -1), band[1])):
+        vertices, faces, _ = trimesh.intersections.slice_faces_plane(
+            vertices, faces, np.array(normal, dtype=float), np.array((0, 0, height))
+        )
+    return vertices, faces
+
+
 def horizontal_gaps(
     mesh: trimesh.Trimesh, points: np.ndarray, band: tuple[float, float]
 ) -> tuple[np.ndarray, np.ndarray]:
     """(N,) distance on the floor from each point to the mesh's part within the heights
     ``band`` (trimesh slices it), and (N, 2) the nearest point of that part."""
-    vertices, faces = mesh.vertices, mesh.faces
-    for normal, height in (((0, 0, 1), band[0]), ((0, 0, -1), band[1])):
-        vertices, faces, _ = trimesh.intersections.slice_faces_plane(
-            vertices, faces, np.array(normal, dtype=float), np.array((0, 0, height))
-        )
+    vertices, faces = band_part(mesh.vertices, mesh.faces, band)
     corners = vertices[faces][:, :, :2]  # (T, 3, 2); a vertical face is a flat triangle
     best = np.full(len(points), np.inf)
     nearest = np.zeros_like(points)
@@ -258,11 +266,7 @@ def reference_hulls(mesh: trimesh.Trimesh, band: tuple[float, float]) -> list[np
         corners = mesh.vertices[face]
         if corners[:, 2].max() < band[0] or corners[:, 2].min() > band[1]:
             continue
-        vertices, faces = corners, np.array([[0, 1, 2]])
-        for normal, height in (((0, 0, 1), band[0]), ((0, 0, -1), band[1])):
-            vertices, faces, _ = trimesh.intersections.slice_faces_plane(
-                vertices, faces, np.array(normal, dtype=float), np.array((0, 0, height))
-            )
+        vertices, faces = band_part(corners, np.array([[0, 1, 2]]), band)
         # The band is closed: a corner on its boundary, which slicing drops, is kept.
         on_band = corners[(corners[:, 2] >= band[0]) & (corners[:, 2] <= band[1])]
         points = np.unique(
