@@ -233,28 +233,38 @@ def heap_invariants(state: search.SearchState) -> None:
             assert (h[parent], seq[parent]) < (h[child], seq[child])
 
 
-def test_the_open_list_stays_a_heap_indexed_by_position_after_every_expansion():
+def kernel_on(free: np.ndarray, start, goal):
+    """GridAStar solved from ``start`` to ``goal`` on ``free``, and ``run(state, start,
+    goal, budget)``: one call of the search kernel on that planner's graph, between cells."""
     from gridplan_ompl.grid.directions import MOVE_COSTS, node_offsets
 
+    ss = array_setup(free, start, goal)
+    planner = GridAStar(ss.getSpaceInformation(), resolution=1.0)
+    ss.setPlanner(planner)
+    ss.solve(10.0)
+    graph, ny = planner.search_graph(), free.shape[1]
+    args = (graph.move_ok, np.zeros(0, dtype=np.bool_), node_offsets(ny), MOVE_COSTS)
+
+    def run(state: search.SearchState, start, goal, budget: int) -> int:
+        start, goal = start[0] * ny + start[1], goal[0] * ny + goal[1]
+        return search.search_kernel(
+            None, *args, start, goal, ny, search.OCTILE, budget, state.arrays
+        )
+
+    return planner, run
+
+
+def test_the_open_list_stays_a_heap_indexed_by_position_after_every_expansion():
     rng = np.random.default_rng(11)
     for _ in range(3):
         free = rng.random((25, 25)) >= 0.2
         cells = np.argwhere(free)
         start, goal = (tuple(int(v) for v in cells[k]) for k in rng.choice(len(cells), 2, False))
-        ss = array_setup(free, start, goal)
-        planner = GridAStar(ss.getSpaceInformation(), resolution=1.0)
-        ss.setPlanner(planner)
-        ss.solve(10.0)
-        graph = planner.search_graph()
-        ny = free.shape[1]
+        planner, run = kernel_on(free, start, goal)
         state = search.SearchState(free.size)
         outcome, calls = search.RUNNING, 0
         while outcome == search.RUNNING:
-            outcome = search.search_kernel(
-                None, graph.move_ok, np.zeros(0, dtype=np.bool_), node_offsets(ny), MOVE_COSTS,
-                start[0] * ny + start[1], goal[0] * ny + goal[1], ny, search.OCTILE, 1,
-                state.arrays,
-            )  # fmt: skip
+            outcome = run(state, start, goal, 1)
             heap_invariants(state)
             calls += 1
         assert calls == state.expanded == planner.stats.expanded > 20
@@ -278,28 +288,15 @@ def test_search_arrays_have_the_types_the_compiled_loop_is_cached_for():
 def test_a_reset_search_leaves_the_arrays_of_a_fresh_one():
     """Arrays reused after ``reset`` end a search exactly as fresh arrays do: the entries
     the last search wrote are restored, everywhere, not only where the new one looks."""
-    from gridplan_ompl.grid.directions import MOVE_COSTS, node_offsets
-
-    rng = np.random.default_rng(5)
-    free = rng.random((20, 20)) >= 0.15
-    cells = np.argwhere(free)
-    ss = array_setup(free, tuple(cells[0]), tuple(cells[-1]))
-    planner = GridAStar(ss.getSpaceInformation(), resolution=1.0)
-    ss.setPlanner(planner)
-    ss.solve(10.0)
-    graph, ny = planner.search_graph(), free.shape[1]
-
-    def run(state, start, goal):
-        args = (graph.move_ok, np.zeros(0, dtype=np.bool_), node_offsets(ny), MOVE_COSTS)
-        start, goal = start[0] * ny + start[1], goal[0] * ny + goal[1]
-        search.search_kernel(None, *args, start, goal, ny, search.OCTILE, 10**6, state.arrays)
-
+    free = np.random.default_rng(5).random((20, 20)) >= 0.15
+    cells = [tuple(cell) for cell in np.argwhere(free).tolist()]
+    _, run = kernel_on(free, cells[0], cells[-1])
     reused, fresh = search.SearchState(free.size), search.SearchState(free.size)
-    run(reused, tuple(cells[0]), tuple(cells[-1]))  # a long search first
+    run(reused, cells[0], cells[-1], 10**6)  # a long search first
     reused.reset()
-    near = tuple(cells[len(cells) // 2]), tuple(cells[len(cells) // 2 + 3])
-    run(reused, *near)
-    run(fresh, *near)
+    near = cells[len(cells) // 2], cells[len(cells) // 2 + 3]
+    run(reused, *near, 10**6)
+    run(fresh, *near, 10**6)
     for name in ("g", "parent", "closed", "position"):
         np.testing.assert_array_equal(getattr(reused, name), getattr(fresh, name), name)
     assert reused.expanded == fresh.expanded and reused.generated == fresh.generated
