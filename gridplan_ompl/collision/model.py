@@ -57,14 +57,10 @@ class CollisionModel:
 
         bvh = fcl.BVHModel()
         bvh.beginModel(len(mesh.faces), len(mesh.vertices))
-        bvh.addSubModel(
-            np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int32)
-        )
+        bvh.addSubModel(np.asarray(mesh.vertices), np.asarray(mesh.faces))
         bvh.endModel()
-        self._scene = fcl.CollisionObject(bvh, fcl.Transform())
-        self._robot = fcl.CollisionObject(
-            fcl.Cylinder(self.radius, band[1] - band[0]), fcl.Transform()
-        )
+        self._scene = fcl.CollisionObject(bvh)
+        self._robot = fcl.CollisionObject(fcl.Cylinder(self.radius, band[1] - band[0]))
         self._position = np.array([0.0, 0.0, self._z])
         self._request = fcl.CollisionRequest()
         self.fcl_queries = 0
@@ -86,7 +82,7 @@ class CollisionModel:
         """Does the cylinder at (x, y) touch a mesh surface? (FCL only, no containment.)"""
         self._place(x, y)
         self.fcl_queries += 1
-        return fcl.collide(self._robot, self._scene, self._request, fcl.CollisionResult()) > 0
+        return fcl.collide(self._robot, self._scene, self._request) > 0
 
     def is_valid(self, x: float, y: float) -> bool:
         """Is the robot at (x, y) free of collision and outside every solid?"""
@@ -147,6 +143,4 @@ class CollisionModel:
         if not self.is_valid(x, y):
             return 0.0
         self._place(x, y)
-        return float(
-            fcl.distance(self._robot, self._scene, fcl.DistanceRequest(), fcl.DistanceResult())
-        )
+        return float(fcl.distance(self._robot, self._scene))
