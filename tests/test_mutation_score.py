@@ -1,19 +1,27 @@
 """tools/mutation_score.py: the score less the equivalent mutants, and the checks that keep
-the list of equivalent mutants honest; the list in pyproject.toml is well formed."""
+the list of equivalent mutants honest; the list in pyproject.toml is well formed.
+tools/mutation_credit.py: the collision model's build is credited to its query tests."""
 
 from __future__ import annotations
 
 import importlib.util
+import json
 import re
 import tomllib
 from pathlib import Path
 
 ROOT = Path(__file__).parent.parent
-spec = importlib.util.spec_from_file_location(
-    "mutation_score", ROOT / "tools" / "mutation_score.py"
-)
-mutation_score = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(mutation_score)
+
+
+def load_tool(name: str):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "tools" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+mutation_score = load_tool("mutation_score")
+mutation_credit = load_tool("mutation_credit")
 
 A = "pkg.mod.x_f__mutmut_1"
 B = "pkg.mod.x_f__mutmut_2"
@@ -58,3 +66,47 @@ def test_each_listed_equivalent_mutant_names_a_mutant_and_says_why():
         assert re.fullmatch(
             r"(equivalent|cosmetic|tuning|unreachable|stricter)( [a-z ]+)?: .{20,}", why
         ), name
+
+
+MODEL = "gridplan_ompl.collision.model.xǁCollisionModelǁ"
+SECTION = "gridplan_ompl.collision.triangles.x_plane_section"
+OCCUPANCY = "gridplan_ompl.collision.occupancy.x__gap"
+
+
+def test_the_build_is_credited_to_every_test_that_queried_a_model(tmp_path):
+    stats = {
+        "tests_by_mangled_function_name": {
+            MODEL + "__init__": ["t::builds"],
+            MODEL + "is_valid": ["t::builds", "t::asks"],
+            MODEL + "free_radii": ["u::batch"],
+            SECTION: ["t::builds"],
+            OCCUPANCY: ["v::disk"],
+        },
+        "duration_by_test": {},
+    }
+    collision = tmp_path / "gridplan_ompl" / "collision"
+    collision.mkdir(parents=True)
+    (tmp_path / "mutmut-stats.json").write_text(json.dumps(stats))
+    verdicts = {
+        MODEL + "__init____mutmut_1": 0,
+        MODEL + "__init____mutmut_2": 1,
+        MODEL + "is_valid__mutmut_1": 0,
+        SECTION + "__mutmut_1": 0,
+        SECTION + "__mutmut_2": None,
+    }
+    (collision / "model.py.meta").write_text(json.dumps({"exit_code_by_key": verdicts}))
+    mutation_credit.main(tmp_path)
+    tests = json.loads((tmp_path / "mutmut-stats.json").read_text())[
+        "tests_by_mangled_function_name"
+    ]
+    assert tests[MODEL + "__init__"] == tests[SECTION] == ["t::asks", "t::builds", "u::batch"]
+    assert tests[MODEL + "is_valid"] == ["t::builds", "t::asks"]
+    assert tests[OCCUPANCY] == ["v::disk"]
+    # Survivors of the build run again; kills and the queries' verdicts stay.
+    assert json.loads((collision / "model.py.meta").read_text())["exit_code_by_key"] == {
+        MODEL + "__init____mutmut_1": None,
+        MODEL + "__init____mutmut_2": 1,
+        MODEL + "is_valid__mutmut_1": 0,
+        SECTION + "__mutmut_1": None,
+        SECTION + "__mutmut_2": None,
+    }
