@@ -345,3 +345,18 @@ def test_a_mesh_without_triangles_or_with_an_open_part_is_refused_by_name():
         solid_labels(one_triangle)
     labels = solid_labels(trimesh.util.concatenate(SOLIDS))
     assert labels.max() + 1 == len(SOLIDS)
+
+
+def test_batch_answers_are_one_bool_or_float_per_row_empty_batches_included(model, points):
+    free = points[model.are_valid(points)]
+    starts, ends = free[:50], free[50:100]
+    for rows in (50, 0):
+        valid = model.are_valid(starts[:rows])
+        radii = model.free_radii(starts[:rows])
+        motions = model.interior_motions_valid(starts[:rows], ends[:rows], 8)
+        assert valid.dtype == motions.dtype == bool and radii.dtype == float
+        assert valid.shape == radii.shape == motions.shape == (rows,)
+    # Both answers occur among the motions, and those of single-segment motions (no
+    # interior states) are all true.
+    assert 0 < model.interior_motions_valid(starts, ends, 8).sum() < 50
+    assert model.interior_motions_valid(starts, ends, 1).all()
