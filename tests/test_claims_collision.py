@@ -360,3 +360,41 @@ def test_batch_answers_are_one_bool_or_float_per_row_empty_batches_included(mode
     # interior states) are all true.
     assert 0 < model.interior_motions_valid(starts, ends, 8).sum() < 50
     assert model.interior_motions_valid(starts, ends, 1).all()
+
+
+def interior_states_valid(model, start, end, segments: int) -> bool:
+    """Each interior state of the motion asked of ``is_valid``, one by one."""
+    return all(model.is_valid(*(start + k / segments * (end - start))) for k in range(1, segments))
+
+
+def test_interior_motion_checks_are_the_interior_states_validity(model, points):
+    """Between valid states, certified by the endpoints' free radii or asked state by state:
+    the answer is that of ``is_valid`` at each interior state; one motion alone and a
+    single interior state included. Motions of every length from 2 cm to 3 m, motions
+    that end just past a solid, and motions through the origin (where the tilted box is)."""
+    rng = np.random.default_rng(8)
+    radii = model.free_radii(points)
+    free, near = points[radii >= 0], points[(radii > 0) & (radii < 0.1)]
+
+    def unit(count: int) -> np.ndarray:
+        heading = rng.uniform(0, 2 * np.pi, count)
+        return np.stack([np.cos(heading), np.sin(heading)], axis=1)
+
+    length = np.exp(rng.uniform(np.log(0.02), np.log(3.0), 300))
+    anywhere = free[rng.choice(len(free), 300)]
+    just_past = near[rng.choice(len(near), 300)]
+    across = free[np.linalg.norm(free, axis=1) < 1.2][:100]
+    starts = np.concatenate(
+        [anywhere, just_past - rng.uniform(1.0, 3.0, (300, 1)) * unit(300), across]
+    )
+    ends = np.concatenate([anywhere + length[:, None] * unit(300), just_past, -across])
+    keep = model.are_valid(starts) & model.are_valid(ends)
+    starts, ends = starts[keep], ends[keep]
+    for segments in (2, 3, 40):
+        expected = [interior_states_valid(model, s, e, segments) for s, e in zip(starts, ends)]
+        assert 5 <= len(expected) - sum(expected) <= len(expected) - 5
+        np.testing.assert_array_equal(
+            model.interior_motions_valid(starts, ends, segments), expected
+        )
+        for k in np.flatnonzero(~np.array(expected))[:5]:
+            assert not model.interior_motions_valid(starts[k], ends[k], segments)[0]
