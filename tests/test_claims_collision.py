@@ -391,10 +391,43 @@ def test_interior_motion_checks_are_the_interior_states_validity(model, points):
     keep = model.are_valid(starts) & model.are_valid(ends)
     starts, ends = starts[keep], ends[keep]
     for segments in (2, 3, 40):
-        expected = [interior_states_valid(model, s, e, segments) for s, e in zip(starts, ends)]
+        expected = [
+            interior_states_valid(model, s, e, segments) for s, e in zip(starts, ends, strict=True)
+        ]
         assert 5 <= len(expected) - sum(expected) <= len(expected) - 5
         np.testing.assert_array_equal(
             model.interior_motions_valid(starts, ends, segments), expected
         )
         for k in np.flatnonzero(~np.array(expected))[:5]:
             assert not model.interior_motions_valid(starts[k], ends[k], segments)[0]
+
+
+def test_states_within_an_endpoints_free_radius_are_not_asked(scene, turtlebot, points):
+    """Only the interior states at least an endpoint's free radius from both endpoints
+    are asked of ``are_valid``."""
+    model = CollisionModel(scene, turtlebot)
+    rng = np.random.default_rng(3)
+    free = points[model.free_radii(points) > 0.02]
+    starts = free[rng.choice(len(free), 200)]
+    ends = free[rng.choice(len(free), 200)]
+    ends = starts + (ends - starts) * rng.uniform(0.05, 1.0, (200, 1))
+    starts, ends = starts[model.are_valid(ends)], ends[model.are_valid(ends)]
+    segments = 20
+    fractions = np.arange(1, segments) / segments
+    length = np.linalg.norm(ends - starts, axis=1)[:, None]
+    from_start = fractions * length >= model.free_radii(starts)[:, None]
+    from_end = (1 - fractions) * length >= model.free_radii(ends)[:, None]
+    motion, step = np.nonzero(from_start & from_end)
+    expected = starts[motion] + fractions[step, None] * (ends - starts)[motion]
+    assert 100 < len(expected) < 0.9 * len(starts) * (segments - 1)
+
+    asked = []
+    answer = model.are_valid
+
+    def recording(states: np.ndarray) -> np.ndarray:
+        asked.append(states)
+        return answer(states)
+
+    model.are_valid = recording
+    model.interior_motions_valid(starts, ends, segments)
+    np.testing.assert_allclose(np.concatenate(asked), expected, rtol=0, atol=1e-12)
