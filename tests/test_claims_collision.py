@@ -40,6 +40,16 @@ MAT_BELOW_THE_BAND = trimesh.creation.box(
 RANDOM_HULL = trimesh.convex.convex_hull(
     np.random.default_rng(5).uniform((2.7, 1.3, -0.1), (3.3, 1.9, 0.6), size=(12, 3))
 )
+# A shallow ramp: its sloped face crosses the band over 1.2 m, so the robot touches it far
+# from the edges of that face's floor polygon, and at the raster's height it is outside.
+RAMP = trimesh.convex.convex_hull(
+    [(x, y, -0.05) for x in (4.0, 6.0) for y in (-0.5, 0.5)] + [(6.0, -0.5, 0.6), (6.0, 0.5, 0.6)]
+)
+# A pillar through the whole band: its sides are floor segments, with no face in the band
+# to cover their ends.
+PILLAR = trimesh.creation.box(
+    (0.3, 0.2, 1.0), trimesh.transformations.translation_matrix((5.0, 1.5, 0.3))
+)
 # Solids whose one vertex touches the band widened by the model's 1 mm margin exactly:
 # the face parts within it are single points.
 ROBOT = load_robot()
@@ -61,6 +71,8 @@ SOLIDS = [
     BOX_ACROSS_THE_TOP,
     MAT_BELOW_THE_BAND,
     RANDOM_HULL,
+    RAMP,
+    PILLAR,
 ]
 
 
@@ -431,3 +443,55 @@ def test_states_within_an_endpoints_free_radius_are_not_asked(scene, turtlebot, 
     model.are_valid = recording
     model.interior_motions_valid(starts, ends, segments)
     np.testing.assert_allclose(np.concatenate(asked), expected, rtol=0, atol=1e-12)
+
+
+def test_points_on_the_line_of_a_wall_face_beyond_its_end_are_as_far_as_its_corner(model):
+    """The pillar's sides are vertical: each is a floor segment, and a point on that
+    segment's line beyond its end is no nearer than the corner."""
+    beyond = np.array([0.2, 0.25, 0.3])
+    points = np.concatenate(
+        [
+            np.stack([5.15 + beyond, np.full(3, 1.6)], axis=1),
+            np.stack([4.85 - beyond, np.full(3, 1.4)], axis=1),
+            np.stack([np.full(3, 5.15), 1.6 + beyond], axis=1),
+        ]
+    )
+    radius = ROBOT.radius + 1e-3
+    np.testing.assert_allclose(
+        model.free_radii(points), np.minimum(np.tile(beyond, 3) - radius, 0.1), rtol=0, atol=1e-12
+    )
+
+
+def test_non_finite_positions_are_invalid_and_leave_the_rest_of_a_batch_alone(model, points):
+    batch = np.concatenate([[[np.nan, 0.0], [0.0, np.inf]], points[:300], [[-np.inf, 1.0]]])
+    expected = [model.is_valid(x, y) for x, y in batch.tolist()]
+    assert expected[:2] == [False, False] and 0 < sum(expected) < 300
+    np.testing.assert_array_equal(model.are_valid(batch), expected)
+    radii = model.free_radii(batch)
+    assert (radii[[0, 1, -1]] == -np.inf).all()
+    np.testing.assert_array_equal(radii[2:-1], model.free_radii(points[:300]))
+
+
+def test_fcl_decides_exactly_the_positions_within_a_millimetre_of_contact(scene, points):
+    """FCL is asked where the floor distance to the band widened by 1 mm is at most the
+    radius plus 1 mm and that to the band narrowed by 1 mm at least the radius less 1 mm,
+    and nowhere else (outside the solids)."""
+    model = CollisionModel(scene, ROBOT)
+    band = (ROBOT.ground_clearance, ROBOT.height)
+    widened, narrowed = (band[0] - 1e-3, band[1] + 1e-3), (band[0] + 1e-3, band[1] - 1e-3)
+    # Points 3 mm either side of contact, each moved from a free point along the line
+    # from its nearest surface point.
+    rng = np.random.default_rng(4)
+    free = points[model.free_radii(points) > 0]
+    gaps, nearest = horizontal_gaps(scene, free, widened)
+    away = (free - nearest) / gaps[:, None]
+    near = nearest + away * (ROBOT.radius + rng.uniform(-3e-3, 3e-3, len(free)))[:, None]
+    outside = [not any(inside_a_solid(x, y, z) for z in np.linspace(*widened, 9)) for x, y in near]
+    near = np.concatenate([near[outside], free])
+    outer, _ = horizontal_gaps(scene, near, widened)
+    inner, _ = horizontal_gaps(scene, near, narrowed)
+    asked = (outer <= ROBOT.radius + 1e-3) & (inner >= ROBOT.radius - 1e-3)
+    assert asked.sum() > 50
+    before = model.fcl_queries
+    model.free_radii(near)
+    assert model.fcl_queries - before == asked.sum()
