@@ -10,6 +10,8 @@ of the robot cylinder against the mesh, and an exact inside test of the convex s
 
 from __future__ import annotations
 
+import dataclasses
+
 import fcl
 import numpy as np
 import pytest
@@ -495,3 +497,37 @@ def test_fcl_decides_exactly_the_positions_within_a_millimetre_of_contact(scene,
     before = model.fcl_queries
     model.free_radii(near)
     assert model.fcl_queries - before == asked.sum()
+
+
+def test_far_from_every_surface_the_free_radius_is_the_cap_inside_the_index_and_beyond(model):
+    """Along the edge of the footprint's bucket index, 1 mm inside it and 1 mm beyond,
+    corners included, the robot is farther than its reach from every surface."""
+    footprint = model.footprint
+    low = footprint.origin
+    high = footprint.origin + np.array(footprint.shape) * footprint.size
+    points = []
+    for offset in (-1e-3, 1e-3):
+        a, b = low - offset, high + offset
+        along = np.linspace(0, 1, 25)[:, None]
+        points += [a + along * [b[0] - a[0], 0], a + along * [0, b[1] - a[1]]]
+        points += [b - along * [b[0] - a[0], 0], b - along * [0, b[1] - a[1]]]
+    points = np.concatenate(points)
+    np.testing.assert_allclose(model.free_radii(points), 0.1, rtol=0, atol=1e-12)
+
+
+def test_a_robot_narrower_than_the_default_raster_spacing_is_refused_inside_a_thin_solid():
+    """A 4 mm robot on the centre line of an 8.4 mm wall, set diagonally to the raster,
+    touches neither face: the raster, spaced finer than the robot's radius for it, refuses
+    every such position; 5 mm outside the wall is free."""
+    wall = trimesh.creation.box((0.0084, 1.0, 1.0))
+    wall.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 4, (0, 0, 1)))
+    wall.apply_translation((0, 0, 0.3))
+    model = CollisionModel(wall, dataclasses.replace(ROBOT, radius=0.004))
+    along = np.linspace(-0.3, 0.3, 400)[:, None] * [-np.sqrt(0.5), np.sqrt(0.5)]
+    normal = np.array([np.sqrt(0.5), np.sqrt(0.5)])
+    offsets = np.random.default_rng(2).uniform(-1.5e-4, 1.5e-4, (400, 1))
+    inside = along + offsets * normal
+    outside = along + np.where(offsets > 0, 0.0092, -0.0092) * normal
+    assert not model.are_valid(inside).any()
+    assert not any(model.is_valid(x, y) for x, y in inside.tolist())
+    assert model.are_valid(outside).all()
