@@ -52,6 +52,11 @@ RAMP = trimesh.convex.convex_hull(
 PILLAR = trimesh.creation.box(
     (0.3, 0.2, 1.0), trimesh.transformations.translation_matrix((5.0, 1.5, 0.3))
 )
+# A tent: its gables are vertical triangles, base below the band and apex above, whose
+# parts in the band are narrower than their bases.
+TENT = trimesh.convex.convex_hull(
+    [(x, y, -0.1) for x in (4.2, 4.8) for y in (-1.8, -1.2)] + [(4.5, -1.8, 0.7), (4.5, -1.2, 0.7)]
+)
 # Solids whose one vertex touches the band widened by the model's 1 mm margin exactly:
 # the face parts within it are single points.
 ROBOT = load_robot()
@@ -75,6 +80,7 @@ SOLIDS = [
     RANDOM_HULL,
     RAMP,
     PILLAR,
+    TENT,
 ]
 
 
@@ -531,3 +537,13 @@ def test_a_robot_narrower_than_the_default_raster_spacing_is_refused_inside_a_th
     assert not model.are_valid(inside).any()
     assert not any(model.is_valid(x, y) for x, y in inside.tolist())
     assert model.are_valid(outside).all()
+
+
+def test_each_wall_face_is_one_floor_segment_its_two_triangles_merged():
+    model = CollisionModel(PILLAR, ROBOT)
+    corners = [(4.85, 1.4), (5.15, 1.4), (5.15, 1.6), (4.85, 1.6)]
+    sides = sorted(sorted([corners[k], corners[(k + 1) % 4]]) for k in range(4))
+    for polygons in (model.footprint.outer, model.footprint.inner):
+        assert polygons.counts.tolist() == [2, 2, 2, 2]
+        stored = sorted(sorted(map(tuple, polygons.vertices[k, :2].tolist())) for k in range(4))
+        np.testing.assert_allclose(stored, sides, rtol=0, atol=1e-9)
