@@ -11,6 +11,7 @@ of the robot cylinder against the mesh, and an exact inside test of the convex s
 from __future__ import annotations
 
 import dataclasses
+import warnings
 
 import fcl
 import numpy as np
@@ -547,3 +548,15 @@ def test_each_wall_face_is_one_floor_segment_its_two_triangles_merged():
         assert polygons.counts.tolist() == [2, 2, 2, 2]
         stored = sorted(sorted(map(tuple, polygons.vertices[k, :2].tolist())) for k in range(4))
         np.testing.assert_allclose(stored, sides, rtol=0, atol=1e-9)
+
+
+def test_building_a_model_warns_of_nothing(scene):
+    """Level edges and axis-aligned section segments divide by zero where their answers
+    are not used; the build says nothing of it."""
+    # And a box whose top is level with the band widened by 1 mm: its side faces' top
+    # edges lie at that height.
+    box = trimesh.creation.box(bounds=[[0.0, 0.0, 0.0], [0.5, 0.5, ROBOT.height + 1e-3]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        CollisionModel(scene, ROBOT)
+        CollisionModel(box, ROBOT)
