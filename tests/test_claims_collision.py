@@ -560,3 +560,14 @@ def test_building_a_model_warns_of_nothing(scene):
         warnings.simplefilter("error")
         CollisionModel(scene, ROBOT)
         CollisionModel(box, ROBOT)
+
+
+def test_a_robot_clears_a_low_box_beneath_its_ground_clearance():
+    """A robot whose body starts 30 cm up drives over a 25 cm box: the box is outside its
+    band, so neither its faces nor its inside count, wherever the robot stands over it."""
+    low_box = trimesh.creation.box(bounds=[[0.0, 0.0, 0.0], [1.0, 1.0, 0.25]])
+    raised = dataclasses.replace(ROBOT, ground_clearance=0.3, height=0.4)
+    model = CollisionModel(low_box, raised)
+    over = np.random.default_rng(6).uniform(-0.5, 1.5, (200, 2))
+    assert model.are_valid(over).all()
+    assert all(model.is_valid(x, y) for x, y in over.tolist())
