@@ -58,6 +58,13 @@ PILLAR = trimesh.creation.box(
 TENT = trimesh.convex.convex_hull(
     [(x, y, -0.1) for x in (4.2, 4.8) for y in (-1.8, -1.2)] + [(4.5, -1.8, 0.7), (4.5, -1.2, 0.7)]
 )
+# A ball whose sections are polygons of single segments (a box's sides are pairs of
+# collinear ones), with room inside it for the robot, so that only containment refuses
+# it there; and a diagonal bar whose bounding box covers part of that room.
+BALL = trimesh.creation.icosphere(subdivisions=2, radius=0.6).apply_translation((1.5, 3.0, 0.2))
+BAR = trimesh.creation.box((2 * np.sqrt(2), 0.1, 1.0))
+BAR.apply_transform(trimesh.transformations.rotation_matrix(-np.pi / 4, (0, 0, 1)))
+BAR.apply_translation((2.0, 4.0, 0.3))
 # Solids whose one vertex touches the band widened by the model's 1 mm margin exactly:
 # the face parts within it are single points.
 ROBOT = load_robot()
@@ -82,6 +89,8 @@ SOLIDS = [
     RAMP,
     PILLAR,
     TENT,
+    BALL,
+    BAR,
 ]
 
 
@@ -571,3 +580,69 @@ def test_a_robot_clears_a_low_box_beneath_its_ground_clearance():
     over = np.random.default_rng(6).uniform(-0.5, 1.5, (200, 2))
     assert model.are_valid(over).all()
     assert all(model.is_valid(x, y) for x, y in over.tolist())
+
+
+def raster_samples(raster) -> np.ndarray:
+    rows, columns = raster.shape
+    xs, ys = np.meshgrid(np.arange(columns), np.arange(rows))
+    return raster.origin + raster.spacing * np.stack([xs.ravel(), ys.ravel()], axis=1)
+
+
+def inside_solids(solids: list[trimesh.Trimesh], points: np.ndarray, z: float) -> np.ndarray:
+    """(N,) is each (x, y) at height z inside one of the convex solids (by its faces'
+    planes)."""
+    inside = np.zeros(len(points), dtype=bool)
+    for solid in solids:
+        near = np.flatnonzero(
+            ((points >= solid.bounds[0, :2]) & (points <= solid.bounds[1, :2])).all(axis=1)
+        )
+        at = np.column_stack([points[near], np.full(len(near), z)])
+        offsets = np.einsum("fi,fi->f", solid.face_normals, solid.triangles[:, 0])
+        inside[near[(at @ solid.face_normals.T < offsets).all(axis=1)]] = True
+    return inside
+
+
+def test_the_raster_marks_exactly_the_samples_inside_a_solid_at_its_height(model, scene):
+    from gridplan_ompl.collision.raster import _section_height
+
+    height = _section_height(scene, (ROBOT.ground_clearance, ROBOT.height))
+    expected = inside_solids(SOLIDS, raster_samples(model.raster), height)
+    assert 3000 < expected.sum() < expected.size / 4
+    np.testing.assert_array_equal(model.raster.inside.ravel(), expected)
+
+
+def section_containment(mesh: trimesh.Trimesh, height: float, samples: np.ndarray) -> np.ndarray:
+    """Even-odd containment of each sample in trimesh's section loops of each solid, by
+    matplotlib's point-in-polygon test, OR-ed over the solids."""
+    from matplotlib.path import Path
+
+    inside = np.zeros(len(samples), dtype=bool)
+    for solid in mesh.split(only_watertight=False):
+        section = solid.section(plane_origin=[0, 0, height], plane_normal=[0, 0, 1])
+        if section is None:
+            continue
+        parity = np.zeros(len(samples), dtype=bool)
+        for loop in section.discrete:
+            parity ^= Path(loop[:, :2]).contains_points(samples)
+        inside |= parity
+    return inside
+
+
+def test_the_lab_raster_marks_exactly_the_samples_inside_its_solids(lab_world, lab_model):
+    from gridplan_ompl.collision.raster import _section_height
+
+    height = _section_height(lab_world.mesh, (ROBOT.ground_clearance, ROBOT.height))
+    expected = section_containment(lab_world.mesh, height, raster_samples(lab_model.raster))
+    assert 10000 < expected.sum() < expected.size / 2
+    np.testing.assert_array_equal(lab_model.raster.inside.ravel(), expected)
+
+
+def test_the_raster_of_a_ring_marks_the_samples_inside_it_alone():
+    """A ring's section is not convex: samples in its left part have three crossings to
+    their right."""
+    ring = trimesh.creation.annulus(r_min=0.4, r_max=0.8, height=1.0).apply_translation((0, 0, 0.3))
+    model = CollisionModel(ring, ROBOT)
+    samples = raster_samples(model.raster)
+    expected = section_containment(ring, 0.205, samples)
+    assert 1000 < expected.sum() < expected.size / 2
+    np.testing.assert_array_equal(model.raster.inside.ravel(), expected)
