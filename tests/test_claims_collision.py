@@ -646,3 +646,20 @@ def test_the_raster_of_a_ring_marks_the_samples_inside_it_alone():
     expected = section_containment(ring, 0.205, samples)
     assert 1000 < expected.sum() < expected.size / 2
     np.testing.assert_array_equal(model.raster.inside.ravel(), expected)
+
+
+def test_a_rod_thinner_than_the_raster_spacing_leaves_the_solids_after_it_in_the_raster():
+    """A 5 mm rod between two sample columns and rows has no sample inside it; the ball
+    that follows it in the mesh is still rastered."""
+    from gridplan_ompl.collision.raster import _section_height
+
+    low = BALL.bounds[0, :2] - (ROBOT.radius + 2 * 0.02)  # the raster's origin (spacing 2 cm)
+    centre = low + 0.02 * (np.floor((BALL.bounds[1, :2] - 0.05 - low) / 0.02) + 0.5)
+    rod = trimesh.creation.box((0.005, 0.005, 1.0)).apply_translation((*centre, 0.3))
+    mesh = trimesh.util.concatenate([rod, BALL])
+    model = CollisionModel(mesh, ROBOT)
+    np.testing.assert_array_equal(model.raster.origin, low)
+    height = _section_height(mesh, (ROBOT.ground_clearance, ROBOT.height))
+    expected = inside_solids([rod, BALL], raster_samples(model.raster), height)
+    assert expected.sum() > 1000
+    np.testing.assert_array_equal(model.raster.inside.ravel(), expected)
