@@ -371,8 +371,22 @@ def test_a_mesh_without_triangles_or_with_an_open_part_is_refused_by_name():
     with pytest.raises(GridplanInputError, match=r"^lab\.stl holds no triangles$"):
         solid_labels(empty, "lab.stl")
     one_triangle = trimesh.Trimesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]], process=False)
-    with pytest.raises(GridplanInputError, match=r"^world mesh: 1 of 1 components are not "):
-        solid_labels(one_triangle)
+    open_part = trimesh.util.concatenate([BALL, one_triangle])
+    message = (
+        "world mesh: 1 of 2 components are not watertight (validity needs closed solids to "
+        "tell inside from outside); close the mesh, e.g. with trimesh's fill_holes() or a "
+        "mesh repair tool"
+    )
+    with pytest.raises(GridplanInputError) as refused:
+        solid_labels(open_part)
+    assert str(refused.value) == message
+    broken = trimesh.Trimesh(
+        np.where(BALL.vertices == BALL.vertices.max(), np.nan, BALL.vertices),
+        BALL.faces,
+        process=False,
+    )
+    with pytest.raises(GridplanInputError, match=r"^ball\.stl has non-finite vertex coordinates$"):
+        solid_labels(broken, "ball.stl")
     labels = solid_labels(trimesh.util.concatenate(SOLIDS))
     assert labels.max() + 1 == len(SOLIDS)
 
