@@ -504,7 +504,7 @@ def test_non_finite_positions_are_invalid_and_leave_the_rest_of_a_batch_alone(mo
     np.testing.assert_array_equal(radii[2:-1], model.free_radii(points[:300]))
 
 
-def test_fcl_decides_exactly_the_positions_within_a_millimetre_of_contact(scene, points):
+def test_fcl_decides_exactly_the_positions_in_the_millimetre_band_of_contact(scene, points):
     """FCL is asked where the floor distance to the band widened by 1 mm is at most the
     radius plus 1 mm and that to the band narrowed by 1 mm at least the radius less 1 mm,
     and nowhere else (outside the solids)."""
@@ -541,6 +541,8 @@ def test_far_from_every_surface_the_free_radius_is_the_cap_inside_the_index_and_
         along = np.linspace(0, 1, 25)[:, None]
         points += [a + along * [b[0] - a[0], 0], a + along * [0, b[1] - a[1]]]
         points += [b - along * [b[0] - a[0], 0], b - along * [0, b[1] - a[1]]]
+    # And beside the corners: in the last bucket row or column, 1 mm beyond the other edge.
+    points += [[[high[0] - 1e-3, high[1] + 1e-3], [high[0] + 1e-3, high[1] - 1e-3]]]
     points = np.concatenate(points)
     np.testing.assert_allclose(model.free_radii(points), 0.1, rtol=0, atol=1e-12)
 

@@ -79,7 +79,7 @@ def test_the_build_is_credited_to_every_test_that_queried_a_model(tmp_path):
             MODEL + "__init__": ["t::builds"],
             MODEL + "is_valid": ["t::builds", "t::asks"],
             MODEL + "free_radii": ["u::batch"],
-            SECTION: ["t::builds"],
+            SECTION: ["t::builds", "w::sections"],
             OCCUPANCY: ["v::disk"],
         },
         "duration_by_test": {},
@@ -99,7 +99,8 @@ def test_the_build_is_credited_to_every_test_that_queried_a_model(tmp_path):
     tests = json.loads((tmp_path / "mutmut-stats.json").read_text())[
         "tests_by_mangled_function_name"
     ]
-    assert tests[MODEL + "__init__"] == tests[SECTION] == ["t::asks", "t::builds", "u::batch"]
+    credited = ["t::asks", "t::builds", "u::batch", "w::sections"]
+    assert tests[MODEL + "__init__"] == tests[SECTION] == credited
     assert tests[MODEL + "is_valid"] == ["t::builds", "t::asks"]
     assert tests[OCCUPANCY] == ["v::disk"]
     # Survivors of the build run again; kills and the queries' verdicts stay.

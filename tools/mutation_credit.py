@@ -1,12 +1,12 @@
-"""Credit the collision model's build to every test that queries a collision model.
+"""Credit the collision model's build to every test that queries or builds a model.
 
 mutmut runs a mutant only against the tests it saw call the mutated function. A model
 built by a module- or session-scoped fixture is built while the first test that uses it
 runs, so mutmut credits the build (the mesh's sections and solids, the raster, the
 footprint) to that one test, though every later test of the module queries the model it
-built. This adds every test that queried a ``CollisionModel`` to the tests of each build
-function, and forgets the build functions' survivors, so that the next ``mutmut run``
-checks them against those tests.
+built. This adds every test that queried a ``CollisionModel`` or called a build function
+(reading what a build made) to the tests of each build function, and forgets the build
+functions' survivors, so that the next ``mutmut run`` checks them against those tests.
 
 Run from the repository root after mutmut has collected its stats (the first
 ``mutmut run``), then ``mutmut run`` again: ``python tools/mutation_credit.py``.
@@ -47,9 +47,14 @@ QUERIES = tuple(
 
 
 def credit(tests_by_function: dict[str, list[str]]) -> list[str]:
-    """Add the query tests to each build function's tests, in place; the names of the
-    build functions changed."""
-    querying = {test for name in QUERIES for test in tests_by_function.get(name, [])}
+    """Add the tests of the queries and of the build to each build function's tests, in
+    place; the names of the build functions changed."""
+    querying = {
+        test
+        for name, tests in tests_by_function.items()
+        if name.startswith(QUERIES + BUILD)
+        for test in tests
+    }
     changed = []
     for name, tests in tests_by_function.items():
         if name.startswith(BUILD) and not querying <= set(tests):
