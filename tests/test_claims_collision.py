@@ -315,12 +315,12 @@ def reference_hulls(mesh: trimesh.Trimesh, band: tuple[float, float]) -> list[np
 
 
 @pytest.mark.parametrize("widened", [True, False])
-def test_sloped_and_level_faces_are_stored_as_counter_clockwise_hulls(
-    model, scene, turtlebot, widened
-):
+def test_sloped_and_level_faces_are_stored_as_counter_clockwise_hulls(scene, turtlebot, widened):
     """Each face that is not vertical becomes the convex hull of its part within the band
     (widened, or narrowed, by the 1 mm margin), counter-clockwise as the inside test of
-    the distance kernel needs, collinear points dropped."""
+    the distance kernel needs, collinear points dropped (the test builds its own model,
+    so that a mutation run credits the build to it)."""
+    model = CollisionModel(scene, turtlebot)
     margin = 1e-3 if widened else -1e-3
     band = (turtlebot.ground_clearance - margin, turtlebot.height + margin)
     expected = reference_hulls(scene, band)
