@@ -679,3 +679,26 @@ def test_a_rod_thinner_than_the_raster_spacing_leaves_the_solids_after_it_in_the
     expected = inside_solids([rod, BALL], raster_samples(model.raster), height)
     assert expected.sum() > 1000
     np.testing.assert_array_equal(model.raster.inside.ravel(), expected)
+
+
+def box_sides(box: trimesh.Trimesh) -> list[list[tuple[float, float]]]:
+    """The floor sides of an upright box: the edges of its bottom face, each sorted."""
+    bottom = box.vertices[box.vertices[:, 2] == box.vertices[:, 2].min(), :2]
+    centre = bottom.mean(axis=0)
+    corners = bottom[np.argsort(np.arctan2(*(bottom - centre).T[::-1]))]
+    return [sorted(map(tuple, (corners[k], corners[(k + 1) % 4]))) for k in range(4)]
+
+
+def test_wall_faces_on_one_line_with_a_gap_and_diagonal_faces_stay_their_own_segments():
+    """Two pillars in a row share the lines of two sides, with a gap between their pieces;
+    the bar's faces are diagonal: every face is still one segment, its own."""
+    beside = PILLAR.copy().apply_translation((0.6, 0.0, 0.0))
+    for boxes in ([PILLAR, beside], [BAR]):
+        model = CollisionModel(trimesh.util.concatenate(boxes), ROBOT)
+        sides = sorted(side for box in boxes for side in box_sides(box))
+        polygons = model.footprint.outer
+        assert polygons.counts.tolist() == [2] * len(sides)
+        stored = sorted(
+            sorted(map(tuple, polygons.vertices[k, :2].tolist())) for k in range(len(sides))
+        )
+        np.testing.assert_allclose(stored, sides, rtol=0, atol=1e-9)
