@@ -565,8 +565,13 @@ def test_a_robot_narrower_than_the_default_raster_spacing_is_refused_inside_a_th
     assert model.are_valid(outside).all()
 
 
-def test_each_wall_face_is_one_floor_segment_its_two_triangles_merged():
-    model = CollisionModel(PILLAR, ROBOT)
+@pytest.mark.parametrize("subdivisions", [0, 2])
+def test_each_wall_face_is_one_floor_segment_its_triangles_merged(subdivisions):
+    """A wall face of two triangles, or of 32 (pieces nested in others along the wall)."""
+    pillar = PILLAR
+    for _ in range(subdivisions):
+        pillar = pillar.subdivide()
+    model = CollisionModel(pillar, ROBOT)
     corners = [(4.85, 1.4), (5.15, 1.4), (5.15, 1.6), (4.85, 1.6)]
     sides = sorted(sorted([corners[k], corners[(k + 1) % 4]]) for k in range(4))
     for polygons in (model.footprint.outer, model.footprint.inner):
