@@ -21,6 +21,7 @@ from ompl import base as ob
 
 from gridplan_ompl import GridplanInputError, load_robot
 from gridplan_ompl.collision import CollisionModel, FclValidityChecker
+from gridplan_ompl.collision.raster import _section_height
 
 # Rotations (degrees about x, y) and places of the solids; each is the convex hull of
 # its corners, far enough from the others that the robot never touches two at once.
@@ -132,12 +133,18 @@ class FclReference:
         return fcl.distance(self.robot, self.scene, fcl.DistanceRequest(), fcl.DistanceResult())
 
 
-def inside_a_solid(x: float, y: float, z: float) -> bool:
-    point = np.array([x, y, z])
-    return any(
-        (np.einsum("fi,fi->f", solid.face_normals, point - solid.triangles[:, 0]) < 0).all()
-        for solid in SOLIDS
-    )
+def inside_solids(solids: list[trimesh.Trimesh], points: np.ndarray, z: float) -> np.ndarray:
+    """(N,) is each (x, y) at height z inside one of the convex solids (by its faces'
+    planes)."""
+    inside = np.zeros(len(points), dtype=bool)
+    for solid in solids:
+        near = np.flatnonzero(
+            ((points >= solid.bounds[0, :2]) & (points <= solid.bounds[1, :2])).all(axis=1)
+        )
+        at = np.column_stack([points[near], np.full(len(near), z)])
+        offsets = np.einsum("fi,fi->f", solid.face_normals, solid.triangles[:, 0])
+        inside[near[(at @ solid.face_normals.T < offsets).all(axis=1)]] = True
+    return inside
 
 
 @pytest.fixture(scope="module")
@@ -159,9 +166,10 @@ def points(scene):
 
 
 def test_validity_is_fcl_contact_or_containment_of_the_centre(model, reference, points):
+    inside = inside_solids(SOLIDS, points, reference.z)
     expected = [
-        not reference.touches(x, y) and not inside_a_solid(x, y, reference.z)
-        for x, y in points.tolist()
+        not reference.touches(x, y) and not enclosed
+        for (x, y), enclosed in zip(points.tolist(), inside, strict=True)
     ]
     # Both answers occur, and each kind of solid decides some of them.
     assert 0.1 < np.mean(expected) < 0.9
@@ -238,7 +246,7 @@ def test_free_radii_are_the_sideways_clearance_of_the_band_widened_by_the_margin
     np.testing.assert_allclose(radii[certified], expected[certified], rtol=0, atol=1e-9)
     # Every point far enough from the widened band's surfaces and outside the solids
     # is certified.
-    outside = ~np.array([inside_a_solid(x, y, 0.2) for x, y in points.tolist()])
+    outside = ~inside_solids(SOLIDS, points, 0.2)
     assert (certified == (outside & (expected > 0))).all()
 
 
@@ -455,7 +463,8 @@ def test_states_within_an_endpoints_free_radius_are_not_asked(scene, turtlebot, 
     starts = free[rng.choice(len(free), 200)]
     ends = free[rng.choice(len(free), 200)]
     ends = starts + (ends - starts) * rng.uniform(0.05, 1.0, (200, 1))
-    starts, ends = starts[model.are_valid(ends)], ends[model.are_valid(ends)]
+    valid = model.are_valid(ends)
+    starts, ends = starts[valid], ends[valid]
     segments = 20
     fractions = np.arange(1, segments) / segments
     length = np.linalg.norm(ends - starts, axis=1)[:, None]
@@ -518,7 +527,7 @@ def test_fcl_decides_exactly_the_positions_in_the_millimetre_band_of_contact(sce
     gaps, nearest = horizontal_gaps(scene, free, widened)
     away = (free - nearest) / gaps[:, None]
     near = nearest + away * (ROBOT.radius + rng.uniform(-3e-3, 3e-3, len(free)))[:, None]
-    outside = [not any(inside_a_solid(x, y, z) for z in np.linspace(*widened, 9)) for x, y in near]
+    outside = ~np.any([inside_solids(SOLIDS, near, z) for z in np.linspace(*widened, 9)], axis=0)
     near = np.concatenate([near[outside], free])
     outer, _ = horizontal_gaps(scene, near, widened)
     inner, _ = horizontal_gaps(scene, near, narrowed)
@@ -565,6 +574,20 @@ def test_a_robot_narrower_than_the_default_raster_spacing_is_refused_inside_a_th
     assert model.are_valid(outside).all()
 
 
+def box_sides(box: trimesh.Trimesh) -> list[list[tuple[float, float]]]:
+    """The floor sides of an upright box: the edges of its bottom face, each sorted."""
+    bottom = box.vertices[box.vertices[:, 2] == box.vertices[:, 2].min(), :2]
+    centre = bottom.mean(axis=0)
+    corners = bottom[np.argsort(np.arctan2(*(bottom - centre).T[::-1]))]
+    return [sorted(map(tuple, (corners[k], corners[(k + 1) % 4]))) for k in range(4)]
+
+
+def stored_segments(polygons) -> list[list[tuple[float, float]]]:
+    """The footprint's floor segments (all its polygons must be segments), each sorted."""
+    assert polygons.counts.tolist() == [2] * len(polygons.counts)
+    return sorted(sorted(map(tuple, segment[:2].tolist())) for segment in polygons.vertices)
+
+
 @pytest.mark.parametrize("subdivisions", [0, 2])
 def test_each_wall_face_is_one_floor_segment_its_triangles_merged(subdivisions):
     """A wall face of two triangles, or of 32 (pieces nested in others along the wall)."""
@@ -572,12 +595,10 @@ def test_each_wall_face_is_one_floor_segment_its_triangles_merged(subdivisions):
     for _ in range(subdivisions):
         pillar = pillar.subdivide()
     model = CollisionModel(pillar, ROBOT)
-    corners = [(4.85, 1.4), (5.15, 1.4), (5.15, 1.6), (4.85, 1.6)]
-    sides = sorted(sorted([corners[k], corners[(k + 1) % 4]]) for k in range(4))
+    sides = sorted(box_sides(PILLAR))
+    assert len(sides) == 4
     for polygons in (model.footprint.outer, model.footprint.inner):
-        assert polygons.counts.tolist() == [2, 2, 2, 2]
-        stored = sorted(sorted(map(tuple, polygons.vertices[k, :2].tolist())) for k in range(4))
-        np.testing.assert_allclose(stored, sides, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(stored_segments(polygons), sides, rtol=0, atol=1e-9)
 
 
 def test_building_a_model_warns_of_nothing(scene):
@@ -609,23 +630,7 @@ def raster_samples(raster) -> np.ndarray:
     return raster.origin + raster.spacing * np.stack([xs.ravel(), ys.ravel()], axis=1)
 
 
-def inside_solids(solids: list[trimesh.Trimesh], points: np.ndarray, z: float) -> np.ndarray:
-    """(N,) is each (x, y) at height z inside one of the convex solids (by its faces'
-    planes)."""
-    inside = np.zeros(len(points), dtype=bool)
-    for solid in solids:
-        near = np.flatnonzero(
-            ((points >= solid.bounds[0, :2]) & (points <= solid.bounds[1, :2])).all(axis=1)
-        )
-        at = np.column_stack([points[near], np.full(len(near), z)])
-        offsets = np.einsum("fi,fi->f", solid.face_normals, solid.triangles[:, 0])
-        inside[near[(at @ solid.face_normals.T < offsets).all(axis=1)]] = True
-    return inside
-
-
 def test_the_raster_marks_exactly_the_samples_inside_a_solid_at_its_height(model, scene):
-    from gridplan_ompl.collision.raster import _section_height
-
     height = _section_height(scene, (ROBOT.ground_clearance, ROBOT.height))
     expected = inside_solids(SOLIDS, raster_samples(model.raster), height)
     assert 3000 < expected.sum() < expected.size / 4
@@ -650,8 +655,6 @@ def section_containment(mesh: trimesh.Trimesh, height: float, samples: np.ndarra
 
 
 def test_the_lab_raster_marks_exactly_the_samples_inside_its_solids(lab_world, lab_model):
-    from gridplan_ompl.collision.raster import _section_height
-
     height = _section_height(lab_world.mesh, (ROBOT.ground_clearance, ROBOT.height))
     expected = section_containment(lab_world.mesh, height, raster_samples(lab_model.raster))
     assert 10000 < expected.sum() < expected.size / 2
@@ -664,7 +667,8 @@ def test_the_raster_of_a_ring_marks_the_samples_inside_it_alone():
     ring = trimesh.creation.annulus(r_min=0.4, r_max=0.8, height=1.0).apply_translation((0, 0, 0.3))
     model = CollisionModel(ring, ROBOT)
     samples = raster_samples(model.raster)
-    expected = section_containment(ring, 0.205, samples)
+    height = _section_height(ring, (ROBOT.ground_clearance, ROBOT.height))
+    expected = section_containment(ring, height, samples)
     assert 1000 < expected.sum() < expected.size / 2
     np.testing.assert_array_equal(model.raster.inside.ravel(), expected)
 
@@ -672,8 +676,6 @@ def test_the_raster_of_a_ring_marks_the_samples_inside_it_alone():
 def test_a_rod_thinner_than_the_raster_spacing_leaves_the_solids_after_it_in_the_raster():
     """A 5 mm rod between two sample columns and rows has no sample inside it; the ball
     that follows it in the mesh is still rastered."""
-    from gridplan_ompl.collision.raster import _section_height
-
     low = BALL.bounds[0, :2] - (ROBOT.radius + 2 * 0.02)  # the raster's origin (spacing 2 cm)
     centre = low + 0.02 * (np.floor((BALL.bounds[1, :2] - 0.05 - low) / 0.02) + 0.5)
     rod = trimesh.creation.box((0.005, 0.005, 1.0)).apply_translation((*centre, 0.3))
@@ -686,14 +688,6 @@ def test_a_rod_thinner_than_the_raster_spacing_leaves_the_solids_after_it_in_the
     np.testing.assert_array_equal(model.raster.inside.ravel(), expected)
 
 
-def box_sides(box: trimesh.Trimesh) -> list[list[tuple[float, float]]]:
-    """The floor sides of an upright box: the edges of its bottom face, each sorted."""
-    bottom = box.vertices[box.vertices[:, 2] == box.vertices[:, 2].min(), :2]
-    centre = bottom.mean(axis=0)
-    corners = bottom[np.argsort(np.arctan2(*(bottom - centre).T[::-1]))]
-    return [sorted(map(tuple, (corners[k], corners[(k + 1) % 4]))) for k in range(4)]
-
-
 def test_wall_faces_on_one_line_with_a_gap_and_diagonal_faces_stay_their_own_segments():
     """Two pillars in a row share the lines of two sides, with a gap between their pieces;
     the bar's faces are diagonal: every face is still one segment, its own."""
@@ -701,9 +695,4 @@ def test_wall_faces_on_one_line_with_a_gap_and_diagonal_faces_stay_their_own_seg
     for boxes in ([PILLAR, beside], [BAR]):
         model = CollisionModel(trimesh.util.concatenate(boxes), ROBOT)
         sides = sorted(side for box in boxes for side in box_sides(box))
-        polygons = model.footprint.outer
-        assert polygons.counts.tolist() == [2] * len(sides)
-        stored = sorted(
-            sorted(map(tuple, polygons.vertices[k, :2].tolist())) for k in range(len(sides))
-        )
-        np.testing.assert_allclose(stored, sides, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(stored_segments(model.footprint.outer), sides, rtol=0, atol=1e-9)
