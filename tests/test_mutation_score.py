@@ -1,6 +1,7 @@
 """tools/mutation_score.py: the score less the equivalent mutants, and the checks that keep
 the list of equivalent mutants honest; the list in pyproject.toml is well formed.
-tools/mutation_credit.py: the collision model's build is credited to its query tests."""
+tools/mutation_credit.py: the collision model's build is credited to the tests that query
+or build a model."""
 
 from __future__ import annotations
 
@@ -73,7 +74,7 @@ SECTION = "gridplan_ompl.collision.triangles.x_plane_section"
 OCCUPANCY = "gridplan_ompl.collision.occupancy.x__gap"
 
 
-def test_the_build_is_credited_to_every_test_that_queried_a_model(tmp_path):
+def test_the_build_is_credited_to_every_test_that_queries_or_builds_a_model(tmp_path):
     stats = {
         "tests_by_mangled_function_name": {
             MODEL + "__init__": ["t::builds"],

@@ -49,7 +49,7 @@ QUERIES = tuple(
 def credit(tests_by_function: dict[str, list[str]]) -> list[str]:
     """Add the tests of the queries and of the build to each build function's tests, in
     place; the names of the build functions changed."""
-    querying = {
+    model_tests = {
         test
         for name, tests in tests_by_function.items()
         if name.startswith(QUERIES + BUILD)
@@ -57,8 +57,8 @@ def credit(tests_by_function: dict[str, list[str]]) -> list[str]:
     }
     changed = []
     for name, tests in tests_by_function.items():
-        if name.startswith(BUILD) and not querying <= set(tests):
-            tests_by_function[name] = sorted(querying | set(tests))
+        if name.startswith(BUILD) and not model_tests <= set(tests):
+            tests_by_function[name] = sorted(model_tests | set(tests))
             changed.append(name)
     return changed
 
@@ -78,7 +78,7 @@ def main(mutants: Path = Path("mutants")) -> None:
                 forgotten += 1
         meta_file.write_text(json.dumps(meta))
     print(
-        f"{len(changed)} build functions credited to the model's query tests; "
+        f"{len(changed)} build functions credited to the tests that query or build a model; "
         f"{forgotten} survivors to run again"
     )
 
