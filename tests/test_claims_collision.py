@@ -688,11 +688,21 @@ def test_a_rod_thinner_than_the_raster_spacing_leaves_the_solids_after_it_in_the
     np.testing.assert_array_equal(model.raster.inside.ravel(), expected)
 
 
+def spoke(degrees: float) -> trimesh.Trimesh:
+    """A 10 cm thick bar whose centre line runs through the origin, 1.5 to 2.5 m out."""
+    bar = trimesh.creation.box((1.0, 0.1, 1.0)).apply_translation((2.0, 0.0, 0.3))
+    return bar.apply_transform(
+        trimesh.transformations.rotation_matrix(np.radians(degrees), (0, 0, 1))
+    )
+
+
 def test_wall_faces_on_one_line_with_a_gap_and_diagonal_faces_stay_their_own_segments():
     """Two pillars in a row share the lines of two sides, with a gap between their pieces;
-    the bar's faces are diagonal: every face is still one segment, its own."""
+    the bar's faces are diagonal; two spokes' long faces lie on lines of different
+    directions at the same distance from the origin: every face is still one segment, its
+    own."""
     beside = PILLAR.copy().apply_translation((0.6, 0.0, 0.0))
-    for boxes in ([PILLAR, beside], [BAR]):
+    for boxes in ([PILLAR, beside], [BAR], [spoke(30), spoke(60)]):
         model = CollisionModel(trimesh.util.concatenate(boxes), ROBOT)
         sides = sorted(side for box in boxes for side in box_sides(box))
         np.testing.assert_allclose(stored_segments(model.footprint.outer), sides, rtol=0, atol=1e-9)
