@@ -164,7 +164,7 @@ def prompt_endings() -> None:
         ss.solve(30.0)  # builds the validity grid
 
     # tcod's A* exhausting the same accepted cells (the same for the three planners here).
-    cost = planners[0].accepted_cells().astype(np.int8)
+    cost = planners[0].search_graph().accepted.astype(np.int8)
     low = np.array(si.getStateSpace().getBounds().low)
     start_cell, goal_cell = (((np.array(p) - low) // 0.05).astype(int) for p in (start, CLOSET))
     t_tcod = best_of(
