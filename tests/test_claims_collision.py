@@ -177,6 +177,19 @@ def test_validity_is_fcl_contact_or_containment_of_the_centre(model, reference, 
     np.testing.assert_array_equal([model.is_valid(x, y) for x, y in points.tolist()], expected)
 
 
+def test_a_robot_of_three_metres_radius_is_refused_exactly_where_fcl_says(scene):
+    """The footprint's buckets are half the robot's reach wide, here 1.55 m: each surface
+    is still listed in every bucket within reach of it."""
+    wide = dataclasses.replace(ROBOT, radius=3.0)
+    model = CollisionModel(scene, wide)
+    reference = FclReference(scene, wide.radius, (wide.ground_clearance, wide.height))
+    rng = np.random.default_rng(8)
+    points = rng.uniform(scene.bounds[0, :2] - 3.3, scene.bounds[1, :2] + 3.3, size=(1500, 2))
+    expected = [not reference.touches(x, y) for x, y in points.tolist()]
+    assert 0.1 < np.mean(expected) < 0.5
+    np.testing.assert_array_equal(model.are_valid(points), expected)
+
+
 def band_part(
     vertices: np.ndarray, faces: np.ndarray, band: tuple[float, float]
 ) -> tuple[np.ndarray, np.ndarray]:
