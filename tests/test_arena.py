@@ -34,15 +34,14 @@ def _free_port() -> int:
         return probe.getsockname()[1]
 
 
-def _wait_until_listening(port: int, server: subprocess.Popen, timeout: float = 90.0) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
+def _wait_until_listening(port: int, server: subprocess.Popen, polls: int = 450) -> None:
+    for _ in range(polls):
         assert server.poll() is None, server.communicate()[1]
         with socket.socket() as client:
             if client.connect_ex(("127.0.0.1", port)) == 0:
                 return
         time.sleep(0.2)
-    raise AssertionError(f"Planner Arena did not listen on port {port} within {timeout} s")
+    raise AssertionError(f"Planner Arena did not listen on port {port} in {polls} tries")
 
 
 def _group_is_gone(group: int) -> bool:

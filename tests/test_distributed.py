@@ -93,20 +93,20 @@ def _children() -> set[int]:
     return {child.pid for child in psutil.Process().children(recursive=True)}
 
 
-def _processes_left(session: int, grace: float = 10.0) -> list[psutil.Process]:
+def _processes_left(session: int, polls: int = 100) -> list[psutil.Process]:
     """The processes of ``session`` (a command started in a session of its own, now ended)
-    still alive after ``grace`` seconds: multiprocessing's resource tracker, for one, can
-    only notice that the command ended once it has."""
-    deadline = time.monotonic() + grace
-    while True:
+    still alive after ``polls`` looks 0.1 s apart: multiprocessing's resource tracker, for
+    one, can only notice that the command ended once it has."""
+    for _ in range(polls):
         alive = []
         for process in psutil.process_iter():
             with contextlib.suppress(ProcessLookupError, psutil.NoSuchProcess):
                 if os.getsid(process.pid) == session and process.status() != "zombie":
                     alive.append(process)
-        if not alive or time.monotonic() > deadline:
-            return alive
+        if not alive:
+            break
         time.sleep(0.1)
+    return alive
 
 
 def test_a_study_on_the_cluster_has_the_in_process_results_logs_and_figures(scheduler, tmp_path):
@@ -180,10 +180,12 @@ def test_a_worker_that_dies_mid_task_fails_the_study_and_writes_nothing(
     config = _config(tmp_path, cases=("case3",), planners=("RRTstar",), runs=1)
     with ThreadPoolExecutor(1) as pool:
         study = pool.submit(run_study, config, False, scheduler)
-        deadline = time.monotonic() + 30
-        while not (busy := [w for w, tasks in client.processing().items() if tasks]):
-            assert time.monotonic() < deadline and not study.done()
+        for _ in range(300):  # looks 0.1 s apart, so a worker that never starts fails
+            busy = [w for w, tasks in client.processing().items() if tasks]
+            if busy or study.done():
+                break
             time.sleep(0.1)
+        assert busy and not study.done()
         time.sleep(1.0)
         os.kill(workers[busy[0]], signal.SIGKILL)
         with pytest.raises(GridplanTaskError) as raised:
