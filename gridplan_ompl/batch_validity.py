@@ -57,7 +57,7 @@ def _never() -> bool:
 _OFFERS: dict[tuple[type, type], bool] = {}
 
 
-def _offers(checker: object, protocol: type) -> bool:
+def offers(checker: object, protocol: type) -> bool:
     """Does the checker's class offer ``protocol``? Decided once per class: typing's
     isinstance check of a protocol takes about 20 us on Python 3.11, a tenth of a warm
     query on a small map."""
@@ -80,7 +80,7 @@ def states_valid(
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     checker = si.getStateValidityChecker()
     valid = np.empty(len(points), dtype=bool)
-    if _offers(checker, BatchStateChecker):
+    if offers(checker, BatchStateChecker):
         for first in range(0, len(points), POINTS_PER_CHUNK):
             if should_stop():
                 return None
@@ -91,11 +91,13 @@ def states_valid(
         return valid
     # The Python wrapper owns this state: si.freeState on it would free it twice.
     state = si.allocState()
+    # The checker's own isValid: si.isValid adds a third to a Python checker's call.
+    is_valid = checker.isValid
     for k, (x, y) in enumerate(points.tolist()):
         if k % STATES_PER_POLL == 0 and should_stop():
             return None
         state[0], state[1] = x, y
-        valid[k] = si.isValid(state)
+        valid[k] = is_valid(state)
     return valid
 
 
@@ -113,7 +115,7 @@ def free_radii(
     became true."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     checker = si.getStateValidityChecker()
-    if not _offers(checker, FreeRadiusChecker):
+    if not offers(checker, FreeRadiusChecker):
         valid = states_valid(si, points, should_stop)
         return None if valid is None else np.where(valid, 0.0, -np.inf)
     radii = np.empty(len(points))
@@ -148,7 +150,7 @@ def motions_valid(
     ends = np.asarray(ends, dtype=float).reshape(-1, 2)
     checker = si.getStateValidityChecker()
     valid = np.empty(len(starts), dtype=bool)
-    if _offers(checker, BatchMotionChecker):
+    if offers(checker, BatchMotionChecker):
         counts = _segment_counts(si, starts, ends)
         for segments in np.unique(counts).tolist():
             members = np.flatnonzero(counts == segments)
@@ -159,6 +161,57 @@ def motions_valid(
                 answer = checker.interior_motions_valid(starts[chunk], ends[chunk], segments)
                 valid[chunk] = _answer(answer, len(chunk), "interior_motions_valid")
         return valid
+    if type(si.getMotionValidator()) is not ob.MotionValidator:
+        return _checked_motions(si, starts, ends, should_stop)
+    return _interiors_one_by_one(si, checker, starts, ends, should_stop)
+
+
+def _interiors_one_by_one(
+    si: ob.SpaceInformation,
+    checker: ob.StateValidityChecker,
+    starts: np.ndarray,
+    ends: np.ndarray,
+    should_stop: Callable[[], bool],
+) -> np.ndarray | None:
+    """OMPL's discrete motion validator on motions between valid states, asking the
+    checker about their interior states one by one (``checkMotion`` would ask about the
+    end state again); a motion of one segment has none."""
+    counts = _segment_counts(si, starts, ends)
+    valid = np.ones(len(starts), dtype=bool)
+    motions = np.flatnonzero(counts > 1)
+    if len(motions) == 0:
+        return valid
+    interior = counts[motions] - 1
+    owner = np.repeat(motions, interior)
+    # Step k of each motion, k = 1 .. segments - 1, as OMPL interpolates it.
+    steps = np.arange(len(owner)) - np.repeat(np.cumsum(interior) - interior, interior) + 1
+    t = steps / counts[owner]
+    points = starts[owner] + (ends[owner] - starts[owner]) * t[:, None]
+    state = si.allocState()
+    is_valid = checker.isValid
+    failed = -1
+    asked = 0
+    for motion, x, y in zip(owner.tolist(), *points.T.tolist(), strict=True):
+        if motion == failed:
+            continue
+        if asked % STATES_PER_POLL == 0 and should_stop():
+            return None
+        asked += 1
+        state[0], state[1] = x, y
+        if not is_valid(state):
+            valid[motion] = False
+            failed = motion
+    return valid
+
+
+def _checked_motions(
+    si: ob.SpaceInformation,
+    starts: np.ndarray,
+    ends: np.ndarray,
+    should_stop: Callable[[], bool],
+) -> np.ndarray | None:
+    """``si.checkMotion`` of each motion, for a motion validator of the user's own."""
+    valid = np.empty(len(starts), dtype=bool)
     a, b = si.allocState(), si.allocState()
     for k in range(len(starts)):
         if k % STATES_PER_POLL == 0 and should_stop():

@@ -131,12 +131,24 @@ def test_motions_one_by_one_are_check_motion_as_a_bool_array():
     np.testing.assert_array_equal(got, check_motions(si, valid[:-1], valid[1:]))
 
 
+def test_motions_one_by_one_ask_only_about_interior_states_each_once():
+    """checkMotion asks about the end state too; the states of a motion of one segment
+    are its ends, so it asks about none."""
+    si, checker = disc_space(CountingChecker)
+    step = si.getStateSpace().getLongestValidSegmentLength()
+    starts = np.array([(-7.0, 7.0), (-7.0, 6.0), (-7.0, 5.0)])
+    ends = starts + np.array([(5.5 * step, 0.0), (0.5 * step, 0.0), (2.0 * step, 0.0)])
+    assert motions_valid(si, starts, ends).all()
+    assert checker.calls == 5 + 0 + 1
+    checker.calls = 0
+    check_motions(si, starts, ends)
+    assert checker.calls == 6 + 1 + 2
+
+
 def test_motions_are_stopped_between_polls_one_by_one_and_before_each_batch():
     starts = np.tile([(-7.0, 7.0)], (3 * STATES_PER_POLL, 1))
     ends = np.tile([(7.0, 7.0)], (3 * STATES_PER_POLL, 1))
     si, checker = disc_space(CountingChecker)
-    check_motions(si, starts[:1], ends[:1])
-    per_motion, checker.calls = checker.calls, 0  # states checkMotion asks about one motion
     for polls in (1, 2, 3):
         asked = []
 
@@ -146,7 +158,7 @@ def test_motions_are_stopped_between_polls_one_by_one_and_before_each_batch():
 
         checker.calls = 0
         assert motions_valid(si, starts, ends, stop_at_poll) is None
-        assert asked == [k * STATES_PER_POLL * per_motion for k in range(polls)]
+        assert asked == [k * STATES_PER_POLL for k in range(polls)]
     si, checker = disc_space(SegmentChecker)
     assert motions_valid(si, starts, ends, lambda: True) is None and checker.calls == 0
     assert motions_valid(si, starts, ends).all()

@@ -13,21 +13,32 @@ import pytest
 from ompl import base as ob
 
 from gridplan_ompl import GridplanInputError
-from gridplan_ompl.grid import GridSpec, compute_grid_validity
+from gridplan_ompl.grid import GridSpec, ValidityGrid
 from gridplan_ompl.grid.directions import (
     DIRECTIONS,
     FORWARD,
+    MOVE_ALONG,
     MOVE_COSTS,
     OPPOSITE,
     node_offsets,
 )
 from gridplan_ompl.grid.moves import (
-    footprint_accepted,
-    forbid_corner_cutting,
-    moves_between,
-    neighbour,
+    ANY_MOVE,
+    NO_CORNER_CUTTING,
+    accept_cells,
+    allow_moves,
+    footprint_offsets,
+    moves_to_decide,
 )
 from gridplan_ompl.grid.spec import MAX_CELLS
+from gridplan_ompl.grid.validity import (
+    INVALID,
+    UNKNOWN,
+    VALID,
+    build,
+    decide_cells,
+    decide_motions,
+)
 
 from .spaces import DiscChecker
 
@@ -160,13 +171,33 @@ def inside(mask: np.ndarray, i: int, j: int) -> bool:
     return 0 <= i < mask.shape[0] and 0 <= j < mask.shape[1]
 
 
-@pytest.mark.parametrize(("di", "dj"), list(itertools.product(range(-2, 3), repeat=2)))
-def test_neighbour_is_the_mask_of_the_cell_at_the_offset_false_beyond(di, dj):
-    (mask,) = random_masks(1, shape=(5, 4), density=0.5)
-    shifted = neighbour(mask, di, dj)
-    for i, j in np.ndindex(mask.shape):
-        a, b = i + di, j + dj
-        assert shifted[i, j] == (inside(mask, a, b) and mask[a, b])
+def footprint_accepted(valid: np.ndarray, radius: float) -> np.ndarray:
+    """``accept_cells`` over a whole grid of cell validity."""
+    cells = np.where(valid, VALID, INVALID).astype(np.uint8).reshape(-1)
+    accepted = np.zeros(valid.size, dtype=np.bool_)
+    nx, ny = valid.shape
+    accept_cells(cells, nx, ny, (0, nx, 0, ny), footprint_offsets(radius), accepted)
+    return accepted.reshape(valid.shape)
+
+
+def allowed(accepted: np.ndarray, motion_valid: np.ndarray, rule: int, rectangle=None):
+    """``allow_moves`` over ``rectangle`` (default the whole grid): (8, nx, ny) bool."""
+    nx, ny = accepted.shape
+    bits = motion_valid.reshape(8, -1).astype(np.uint8) << np.arange(8, dtype=np.uint8)[:, None]
+    motions = np.bitwise_or.reduce(bits, axis=0).astype(np.uint8)
+    moves = np.zeros(nx * ny, dtype=np.uint8)
+    allow_moves(accepted.reshape(-1), motions, nx, ny, rectangle or (0, nx, 0, ny), rule, moves)
+    return (
+        ((moves[None, :] >> np.arange(8, dtype=np.uint8)[:, None]) & 1)
+        .astype(bool)
+        .reshape(8, nx, ny)
+    )
+
+
+def test_the_move_along_each_sign_pair_is_that_direction():
+    for d, (di, dj) in enumerate(DIRECTIONS.tolist()):
+        assert MOVE_ALONG[di + 1, dj + 1] == d
+    assert MOVE_ALONG[1, 1] == -1
 
 
 @pytest.mark.parametrize("radius", [0.0, 0.5, 0.99, 1.0, 1.2, math.sqrt(2), 2.0, 2.3, 3.0])
@@ -180,10 +211,9 @@ def test_footprint_accepts_cells_whose_every_cell_within_the_radius_is_valid(rad
                 for a, b in itertools.product(range(-reach, reach + 1), repeat=2)
                 if a * a + b * b <= radius * radius
             )
-        accepted = footprint_accepted(valid, radius)
-        assert accepted.dtype == bool
-        assert (accepted == expected).all()
-        assert accepted is not valid
+        assert (footprint_accepted(valid, radius) == expected).all()
+    offsets = footprint_offsets(radius)
+    assert offsets[0].tolist() == [0, 0]  # its own cell first: the quickest to fail
 
 
 def test_footprint_radius_a_rounding_error_short_of_whole_cells_reaches_them():
@@ -211,33 +241,65 @@ def test_footprint_disc_is_closed_up_to_its_tolerance_of_1e_9_square_cells():
         assert (reached != footprint_accepted(valid, 1.0)).any()
 
 
-def test_moves_between_keeps_the_valid_moves_from_and_to_accepted_cells():
+@pytest.mark.parametrize("rule", [ANY_MOVE, NO_CORNER_CUTTING])
+def test_allowed_moves_are_valid_motions_between_accepted_cells_by_the_rule(rule):
     accepted, *moves = random_masks(9, density=0.7)
-    move_valid = np.array(moves[:8])
-    before = move_valid.copy()
-    result = moves_between(accepted, move_valid)
+    motion_valid = np.array(moves[:8])
+    result = allowed(accepted, motion_valid, rule)
     for d, (di, dj) in enumerate(DIRECTIONS.tolist()):
         for i, j in np.ndindex(accepted.shape):
             a, b = i + di, j + dj
-            expected = move_valid[d, i, j] and accepted[i, j]
+            expected = motion_valid[d, i, j] and accepted[i, j]
             expected = expected and inside(accepted, a, b) and accepted[a, b]
-            assert result[d, i, j] == expected
-    assert (move_valid == before).all()
+            if rule == NO_CORNER_CUTTING and di and dj:
+                expected = expected and accepted[a, j] and accepted[i, b]
+            assert result[d, i, j] == expected, (d, i, j)
 
 
-def test_no_corner_cutting_needs_both_cells_a_diagonal_passes_and_leaves_straight_moves():
-    accepted, *moves = random_masks(9, density=0.7)
-    move_ok = np.array(moves[:8])
-    before = move_ok.copy()
-    result = forbid_corner_cutting(move_ok, accepted)
-    for d, (di, dj) in enumerate(DIRECTIONS.tolist()):
-        for i, j in np.ndindex(accepted.shape):
-            expected = move_ok[d, i, j]
-            if di and dj:
-                for a, b in ((i + di, j), (i, j + dj)):
-                    expected = expected and inside(accepted, a, b) and accepted[a, b]
-            assert result[d, i, j] == expected
-    assert (move_ok == before).all()
+def test_moves_computed_tile_by_tile_equal_the_whole_grid_s():
+    accepted, *moves = random_masks(9, shape=(11, 10), density=0.7)
+    motion_valid = np.array(moves[:8])
+    whole = allowed(accepted, motion_valid, NO_CORNER_CUTTING)
+    for i0, j0 in itertools.product(range(0, 11, 3), range(0, 10, 4)):
+        tile = (i0, min(i0 + 3, 11), j0, min(j0 + 4, 10))
+        piece = allowed(accepted, motion_valid, NO_CORNER_CUTTING, tile)
+        np.testing.assert_array_equal(
+            piece[:, i0 : tile[1], j0 : tile[3]], whole[:, i0 : tile[1], j0 : tile[3]]
+        )
+        outside = np.ones(accepted.shape, dtype=bool)
+        outside[i0 : tile[1], j0 : tile[3]] = False
+        assert not piece[:, outside].any()  # nothing written beyond the tile
+
+
+def test_moves_to_decide_lists_each_undecided_allowed_motion_once():
+    accepted = random_masks(1, shape=(8, 7), density=0.8)[0]
+    nx, ny = accepted.shape
+    # Decided both ways, as a validity grid records motions: a random half of them.
+    decided = np.zeros(nx * ny, dtype=np.uint8)
+    rng = np.random.default_rng(2)
+    for i, j in np.ndindex(nx, ny):
+        for d in FORWARD:
+            a, b = i + DIRECTIONS[d, 0], j + DIRECTIONS[d, 1]
+            if inside(accepted, a, b) and rng.random() < 0.5:
+                decided[i * ny + j] |= 1 << d
+                decided[a * ny + b] |= 1 << OPPOSITE[d]
+    rectangle = (1, 6, 2, 7)
+    nodes, directions = moves_to_decide(
+        accepted.reshape(-1), decided, nx, ny, rectangle, NO_CORNER_CUTTING
+    )
+    everything = allowed(accepted, np.ones((8, nx, ny), dtype=bool), NO_CORNER_CUTTING)
+    motions = {
+        frozenset({i * ny + j, (i + di) * ny + j + dj})
+        for d, (di, dj) in enumerate(DIRECTIONS.tolist())
+        for i in range(1, 6)
+        for j in range(2, 7)
+        if everything[d, i, j] and not (decided[i * ny + j] >> d) & 1
+    }
+    listed = [
+        frozenset({n, n + DIRECTIONS[d, 0] * ny + DIRECTIONS[d, 1]})
+        for n, d in zip(nodes.tolist(), directions.tolist(), strict=True)
+    ]
+    assert len(listed) == len(set(listed)) and set(listed) == motions and len(motions) > 20
 
 
 # --- the validity grid, against OMPL cell by cell -----------------------------------------
@@ -256,6 +318,12 @@ class RadiiDiscChecker(DiscChecker):
         fractions = np.arange(1, segments) / segments
         points = starts[:, None, :] + fractions[None, :, None] * (ends - starts)[:, None, :]
         return self.are_valid(points.reshape(-1, 2)).reshape(len(starts), -1).all(axis=1)
+
+
+def built(si: ob.SpaceInformation, spec: GridSpec) -> ValidityGrid:
+    validity = ValidityGrid.undecided(spec)
+    assert build(si, validity) and validity.complete
+    return validity
 
 
 def disc_space_information(checker_class) -> ob.SpaceInformation:
@@ -294,7 +362,7 @@ def test_free_radii_that_just_meet_do_not_certify_a_move():
     a, b = si.allocState(), si.allocState()
     (a[0], a[1]), (b[0], b[1]) = spec.centre(0, 0), spec.centre(1, 0)
     assert si.isValid(a) and si.isValid(b) and not si.checkMotion(a, b)
-    validity = compute_grid_validity(si, spec, lambda: False)
+    validity = built(si, spec)
     assert not validity.move_valid[0, 0, 0] and not validity.move_valid[2, 1, 0]
     assert (validity.certified_moves, validity.checked_moves) == (0, 1)
 
@@ -303,8 +371,8 @@ def test_free_radii_that_just_meet_do_not_certify_a_move():
 def test_grid_validity_is_is_valid_per_cell_and_check_motion_per_move(checker_class):
     si = disc_space_information(checker_class)
     spec = GridSpec.from_space(si.getStateSpace(), 0.25)
-    validity = compute_grid_validity(si, spec, lambda: False)
-    assert validity is not None and validity.spec is spec
+    validity = built(si, spec)
+    assert validity.spec is spec
     a, b = si.allocState(), si.allocState()
     nx, ny = spec.shape
     moves_between_valid = 0
@@ -331,22 +399,50 @@ def test_grid_validity_is_is_valid_per_cell_and_check_motion_per_move(checker_cl
 
 
 @pytest.mark.parametrize("checker_class", [DiscChecker, RadiiDiscChecker])
-def test_a_stop_request_at_any_stage_gives_no_grid(checker_class):
+def test_a_build_stopped_at_any_poll_goes_on_to_the_same_grid(checker_class):
     si = disc_space_information(checker_class)
     spec = GridSpec.from_space(si.getStateSpace(), 0.25)
-    polls = []
+    whole = built(si, spec)
+    counted: list[None] = []
+    assert build(si, ValidityGrid.undecided(spec), lambda: counted.append(None) is not None)
+    assert len(counted) >= 2  # the cells' radii, then the moves'
+    for polls in range(len(counted)):
+        asked = []
 
-    def stop_at(n: int):
-        def should_stop() -> bool:
-            polls.append(n)
-            return polls.count(n) > n
+        def stop_at(asked=asked, polls=polls) -> bool:
+            asked.append(None)
+            return len(asked) > polls
 
-        return should_stop
+        validity = ValidityGrid.undecided(spec)
+        assert not build(si, validity, stop_at) and not validity.complete
+        assert len(asked) == polls + 1
+        assert build(si, validity)
+        np.testing.assert_array_equal(validity.cells, whole.cells)
+        np.testing.assert_array_equal(validity.move_valid, whole.move_valid)
+        assert (validity.decided == whole.decided).all()
 
-    assert compute_grid_validity(si, spec, stop_at(0)) is None
-    assert compute_grid_validity(si, spec, stop_at(1)) is None  # the cells done, not the moves
-    finished = compute_grid_validity(si, spec, stop_at(100))
-    assert finished is not None and polls.count(1) == 2
+
+def test_cells_and_motions_decided_one_by_one_are_the_built_grid_s():
+    si = disc_space_information(DiscChecker)
+    spec = GridSpec.from_space(si.getStateSpace(), 0.25)
+    whole = built(si, spec)
+    validity = ValidityGrid.undecided(spec)
+    nodes = np.arange(spec.cell_count)
+    assert (validity.cells == UNKNOWN).all()
+    assert decide_cells(si, validity, nodes[::2]) and decide_cells(si, validity, nodes)
+    np.testing.assert_array_equal(validity.cells, whole.cells)
+    ny = spec.shape[1]
+    i, j = np.divmod(nodes, ny)
+    for d in FORWARD:
+        di, dj = DIRECTIONS[d]
+        inside_grid = (i + di >= 0) & (i + di < spec.shape[0]) & (j + dj >= 0) & (j + dj < ny)
+        both = inside_grid.copy()
+        both[inside_grid] &= (validity.cells[nodes[inside_grid]] == VALID) & (
+            validity.cells[nodes[inside_grid] + di * ny + dj] == VALID
+        )
+        assert decide_motions(si, validity, nodes[both], np.full(both.sum(), d))
+    np.testing.assert_array_equal(validity.move_valid, whole.move_valid)
+    np.testing.assert_array_equal(validity.decided, whole.decided)
 
 
 class HalfPlaneChecker(ob.StateValidityChecker):
@@ -378,7 +474,7 @@ def test_a_grid_of_several_blocks_of_cells_has_each_cells_own_answer():
     si.setup()
     spec = GridSpec.from_space(space, 0.01)
     assert spec.shape == (2, 200_001)  # a block per row
-    validity = compute_grid_validity(si, spec, lambda: False)
+    validity = built(si, spec)
     centres = spec.cell_centres()
     expected = centres[..., 0] + 0.001 * centres[..., 1] < 0.0155
     assert (validity.cell_valid == expected).all()

@@ -24,12 +24,11 @@ from gridplan_ompl import (
     ThetaStar,
 )
 from gridplan_ompl.grid.directions import DIRECTIONS, MOVE_COSTS, node_offsets
-from gridplan_ompl.grid.moves import neighbour
 from gridplan_ompl.planners import search
 from gridplan_ompl.planners.base import SearchStats
-from gridplan_ompl.planners.jump_astar import frontier_cells, key_cells
+from gridplan_ompl.planners.jump_astar import _is_key, frontier_cells
 from gridplan_ompl.planners.jump_point_search import cells_between, irregular_cells
-from gridplan_ompl.planners.theta_star import line_of_sight, sight_line_cells
+from gridplan_ompl.planners.theta_star import _SEEN, line_of_sight, sight_line_cells
 
 from .gridworld import EXACT, INFEASIBLE, ArrayChecker, array_setup, set_query, solve
 
@@ -232,13 +231,13 @@ def test_the_start_joins_its_own_cell_when_it_can_else_the_nearest_accepted_one(
     # the cell it lies in (the upper one), wins.
     planner = ModifiedAStar(si, resolution=1.0)
     assert solve_between(ss, planner, (1.0, 0.5), goal) == EXACT
-    assert planner.last_path[1].tolist() == [1.5, 0.5]
+    assert planner.last_cells[0].tolist() == [1.5, 0.5]
     # Cell (3, 2) touches the blocked cell: refused for a robot of one cell's radius, so
     # the start in it joins the nearest accepted centre, (3, 1)'s (0.7 away; (2, 2)'s and
     # (4, 2)'s, also accepted, are 1.04 away).
     planner = ModifiedAStar(si, resolution=1.0, robot_radius=1.0)
     assert solve_between(ss, planner, (3.5, 2.2), goal) == EXACT
-    assert planner.last_path[1].tolist() == [3.5, 1.5]
+    assert planner.last_cells[0].tolist() == [3.5, 1.5]
     assert ss.getSolutionPath().check()
 
 
@@ -368,6 +367,28 @@ def test_the_paper_heuristic_is_half_manhattan_for_grid_astar_euclidean_for_the_
 # --- the search loop ----------------------------------------------------------------------
 
 
+def whole_graph(ss, planner):
+    """The planner's graph after its last solve, made ready everywhere (a checker without
+    batch queries has it made ready only where the search went)."""
+    graph = planner.search_graph()
+    assert graph.make_all_ready(ss.getSpaceInformation())
+    return graph
+
+
+def graph_of(move_ok: np.ndarray) -> search.Graph:
+    """A search graph record of (8, nx, ny) allowed moves, every node ready."""
+    _, nx, ny = move_ok.shape
+    bits = move_ok.reshape(8, -1).astype(np.uint8) << np.arange(8, dtype=np.uint8)[:, None]
+    return search.Graph(
+        moves=np.bitwise_or.reduce(bits, axis=0).astype(np.uint8),
+        marks=np.zeros(nx * ny, dtype=np.uint8),
+        ready=np.ones(nx * ny, dtype=np.bool_),
+        offsets=node_offsets(ny),
+        costs=MOVE_COSTS,
+        ny=ny,
+    )
+
+
 @pytest.mark.parametrize("planner_class", [GridAStar, JumpAStar, JumpPointSearch])
 @pytest.mark.parametrize("budget", [1, 3, 7])
 def test_a_search_cut_into_calls_of_any_budget_is_the_one_call_search(planner_class, budget):
@@ -376,16 +397,15 @@ def test_a_search_cut_into_calls_of_any_budget_is_the_one_call_search(planner_cl
     ss = array_setup(free, (1, 1), (14, 12))
     planner = planner_class(ss.getSpaceInformation(), resolution=1.0)
     solve(ss, planner)
-    graph = planner.search_graph()
-    ny = graph.spec.shape[1]
+    graph = whole_graph(ss, planner)
     start, goal = graph.node((1, 1)), graph.node((14, 12))
-    marks = planner.query_marks(graph, start, goal)
+    query = search.Query(start, goal, search.OCTILE)
 
     def run(state: search.SearchState, budget: int) -> tuple[int, int]:
-        return search.search_kernel(
-            planner.expansion_rule, graph.move_ok, marks, node_offsets(ny), MOVE_COSTS,
-            start, goal, ny, search.OCTILE, budget, state.arrays,
-        ), state.expanded  # fmt: skip
+        outcome = search.search_kernel(
+            planner.expansion_rule, graph.arrays, query, state.arrays, budget
+        )
+        return outcome, state.expanded
 
     whole = search.SearchState(graph.spec.cell_count)
     outcome, expanded = run(whole, 10**6)
@@ -412,16 +432,14 @@ def test_a_search_with_nothing_left_to_expand_says_so_and_reset_forgets_it():
     ss = array_setup(free, (0, 0), (4, 4))
     planner = ModifiedAStar(ss.getSpaceInformation(), resolution=1.0)
     assert solve(ss, planner)[0] == INFEASIBLE
-    graph = planner.search_graph()
+    graph = whole_graph(ss, planner)
     state = search.SearchState(25)
-    arguments = (graph.move_ok, search.search_kernel, node_offsets(5))
-    move_ok, kernel, offsets = arguments
 
     def run(start, goal, budget=100):
-        return kernel(
-            planner.expansion_rule, move_ok, planner.query_marks(graph, start, goal),
-            offsets, MOVE_COSTS, start, goal, 5, search.OCTILE, budget, state.arrays,
-        )  # fmt: skip
+        query = search.Query(start, goal, search.OCTILE)
+        return search.search_kernel(
+            planner.expansion_rule, graph.arrays, query, state.arrays, budget
+        )
 
     assert run(0, 24) == search.EXHAUSTED and state.expanded == 10  # the two left columns
     assert state.generated == 10
@@ -459,8 +477,16 @@ def test_frontier_cells_are_those_near_a_move_that_is_not_allowed(seed):
     ss = array_setup(free, (0, 0), (9, 8))
     planner = ModifiedAStar(ss.getSpaceInformation(), resolution=1.0)
     solve(ss, planner)
-    move_ok = planner.search_graph().move_ok.reshape(8, 10, 9)
-    np.testing.assert_array_equal(frontier_cells(move_ok), frontier_by_loops(move_ok))
+    move_ok = whole_graph(ss, planner).move_ok
+    np.testing.assert_array_equal(frontier_marks(move_ok), frontier_by_loops(move_ok))
+
+
+def frontier_marks(move_ok: np.ndarray) -> np.ndarray:
+    """``frontier_cells`` over a whole grid of allowed moves."""
+    graph = graph_of(move_ok)
+    _, nx, ny = move_ok.shape
+    frontier_cells(graph, np.ones(nx * ny, dtype=np.bool_), nx, (0, nx, 0, ny))
+    return graph.marks.reshape(nx, ny).astype(bool)
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -469,24 +495,25 @@ def test_a_single_refused_move_between_free_cells_makes_its_block_frontier(seed)
     # their centres): every block holding both its ends is frontier, whichever row it is in.
     rng = np.random.default_rng(seed)
     move_ok = np.ones((8, 12, 11), dtype=bool)
-    for d, (di, dj) in enumerate(DIRECTIONS.tolist()):  # no move leaves the grid
-        move_ok[d] &= neighbour(np.ones((12, 11), dtype=bool), di, dj)
+    for d, i, j in np.ndindex(8, 12, 11):  # no move leaves the grid
+        a, b = i + DIRECTIONS[d, 0], j + DIRECTIONS[d, 1]
+        move_ok[d, i, j] = 0 <= a < 12 and 0 <= b < 11
     for _ in range(2):
         d = int(rng.integers(8))
         i, j = int(rng.integers(2, 10)), int(rng.integers(2, 9))
         move_ok[d, i, j] = False
-    np.testing.assert_array_equal(frontier_cells(move_ok), frontier_by_loops(move_ok))
+    np.testing.assert_array_equal(frontier_marks(move_ok), frontier_by_loops(move_ok))
 
 
 def test_key_cells_are_the_start_lattice_the_frontier_and_the_goal():
     rng = np.random.default_rng(7)
-    frontier = rng.random((9, 8)) < 0.2
+    frontier = (rng.random((9, 8)) < 0.2).astype(np.uint8)
     for start, goal in [((0, 0), (8, 7)), ((3, 2), (4, 4)), ((1, 5), (1, 6))]:
-        key = key_cells(frontier, start, goal)
         for i, j in np.ndindex(9, 8):
             on_lattice = (i - start[0]) % 2 == 0 and (j - start[1]) % 2 == 0
-            assert key[i, j] == (on_lattice or frontier[i, j] or (i, j) == goal)
-    assert not frontier[3, 3] and key_cells(frontier, (1, 1), (2, 2)) is not frontier
+            expected = on_lattice or bool(frontier[i, j]) or (i, j) == goal
+            node, first, last = i * 8 + j, start[0] * 8 + start[1], goal[0] * 8 + goal[1]
+            assert _is_key(node, first, last, 8, frontier.reshape(-1)) == expected
 
 
 # --- Jump Point Search's irregular cells and its path -------------------------------------
@@ -499,9 +526,12 @@ def test_irregular_cells_lie_within_two_moves_of_a_move_the_plain_grid_would_hav
     ss = array_setup(free, (0, 0), (11, 9), posts=posts)
     planner = JumpPointSearch(ss.getSpaceInformation(), resolution=1.0)
     assert solve(ss, planner)[0] == EXACT
-    graph = planner.search_graph()
-    move_ok = graph.move_ok.reshape(8, 12, 10)
-    irregular = irregular_cells(graph.accepted, move_ok)
+    graph = whole_graph(ss, planner)
+    move_ok = graph.move_ok
+    irregular = graph.arrays.marks.reshape(12, 10).astype(bool)
+    again = graph_of(move_ok)
+    irregular_cells(again, graph.accepted.reshape(-1), 12, (0, 12, 0, 10))
+    np.testing.assert_array_equal(again.marks.reshape(12, 10).astype(bool), irregular)
     odd = set()
     for d, (di, dj) in enumerate(DIRECTIONS.tolist()):
         for i, j in np.ndindex(12, 10):
@@ -559,7 +589,7 @@ def test_line_of_sight_is_every_cell_the_segment_touches_being_accepted(seed):
     ss = array_setup(free, (0, 0), (8, 7))
     planner = ModifiedAStar(ss.getSpaceInformation(), resolution=1.0)
     solve(ss, planner)
-    move_ok, offsets = planner.search_graph().move_ok, node_offsets(8)
+    graph, offsets = whole_graph(ss, planner).arrays, node_offsets(8)
     cells = [(int(i), int(j)) for i, j in np.argwhere(free)]
     rng = np.random.default_rng(seed)
     seen = 0
@@ -572,7 +602,7 @@ def test_line_of_sight_is_every_cell_the_segment_touches_being_accepted(seed):
         ]
         expected = all(free[cell] for cell in touched)
         na, nb = a[0] * 8 + a[1], b[0] * 8 + b[1]
-        assert line_of_sight(na, nb, 8, move_ok, offsets) == expected, (a, b)
+        assert (line_of_sight(na, nb, graph) == _SEEN) == expected, (a, b)
         seen += expected
         walked = [divmod(int(n), 8) for n in sight_line_cells(na, nb, 8, offsets)]
         crossed = {(i, j) for i, j in np.ndindex(9, 8) if segment_meets_square(a, b, i, j, True)}

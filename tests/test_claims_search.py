@@ -177,16 +177,14 @@ def test_counts_equal_the_reference_search_on_random_grids(problem, planner):
     assert_same_search(planner_class, free, start, goal, results.pop(), heuristic)
 
 
-def four_neighbours(
-    current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
-):
+def four_neighbours(current, graph, query, state, offers):
     """Only the four straight moves: a rule written as the search module says one is."""
     count = 0
     for d in range(4):
-        if move_ok[d, current]:
-            out_node[count] = current + offsets[d]
-            out_via[count] = current
-            out_cost[count] = costs[d]
+        if (graph.moves[current] >> d) & 1:
+            offers.node[count] = current + graph.offsets[d]
+            offers.via[count] = current
+            offers.cost[count] = graph.costs[d]
             count += 1
     return count
 
@@ -217,13 +215,14 @@ def test_a_planner_with_a_rule_of_its_own_searches_by_it():
 def heap_invariants(state: search.SearchState) -> None:
     """The open list is a binary heap in the documented order whose ``position`` index
     names each node's slot (and -1 for every generated node not in it)."""
+    arrays = state.arrays
     size = int(state.counters[search.HEAP_SIZE])
-    nodes = state.heap_node[:size]
-    np.testing.assert_array_equal(state.position[nodes], np.arange(size))
-    generated = state.generated_nodes[: state.generated]
+    nodes = arrays.heap_node[:size]
+    np.testing.assert_array_equal(arrays.position[nodes], np.arange(size))
+    generated = arrays.generated_nodes[: state.generated]
     outside = np.setdiff1d(generated, nodes)
-    np.testing.assert_array_equal(state.position[outside], -1)
-    f, h, seq = state.heap_key[:size].T
+    np.testing.assert_array_equal(arrays.position[outside], -1)
+    f, h, seq = arrays.heap_key[:size].T
     for child in range(1, size):
         parent = (child - 1) // 2
         # The documented order: least f (within 1e-9), then least h, then most recent.
@@ -236,20 +235,15 @@ def heap_invariants(state: search.SearchState) -> None:
 def kernel_on(free: np.ndarray, start, goal):
     """GridAStar solved from ``start`` to ``goal`` on ``free``, and ``run(state, start,
     goal, budget)``: one call of the search kernel on that planner's graph, between cells."""
-    from gridplan_ompl.grid.directions import MOVE_COSTS, node_offsets
-
     ss = array_setup(free, start, goal)
     planner = GridAStar(ss.getSpaceInformation(), resolution=1.0)
     ss.setPlanner(planner)
     ss.solve(10.0)
     graph, ny = planner.search_graph(), free.shape[1]
-    args = (graph.move_ok, np.zeros(0, dtype=np.bool_), node_offsets(ny), MOVE_COSTS)
 
     def run(state: search.SearchState, start, goal, budget: int) -> int:
-        start, goal = start[0] * ny + start[1], goal[0] * ny + goal[1]
-        return search.search_kernel(
-            None, *args, start, goal, ny, search.OCTILE, budget, state.arrays
-        )
+        query = search.Query(start[0] * ny + start[1], goal[0] * ny + goal[1], search.OCTILE)
+        return search.search_kernel(None, graph.arrays, query, state.arrays, budget)
 
     return planner, run
 
@@ -279,10 +273,10 @@ def test_search_arrays_have_the_types_the_compiled_loop_is_cached_for():
         np.float64, np.int64, np.bool_, np.int32, np.int32, np.float64, np.int32, np.int32,
         np.int64,
     ]  # fmt: skip
-    assert [array.shape for array in state.arrays] == [(10,)] * 5 + [(10, 3)] + [(10,)] * 2 + [(4,)]
+    assert [array.shape for array in state.arrays] == [(10,)] * 5 + [(10, 3)] + [(10,)] * 2 + [(5,)]
     assert sum(array.nbytes for array in state.arrays[:-1]) == 57 * 10
     assert np.isinf(state.g).all() and (state.parent == -1).all() and not state.closed.any()
-    assert (state.position == -1).all() and not state.counters.any()
+    assert (state.arrays.position == -1).all() and not state.counters.any()
 
 
 def test_a_reset_search_leaves_the_arrays_of_a_fresh_one():
@@ -298,5 +292,7 @@ def test_a_reset_search_leaves_the_arrays_of_a_fresh_one():
     run(reused, *near, 10**6)
     run(fresh, *near, 10**6)
     for name in ("g", "parent", "closed", "position"):
-        np.testing.assert_array_equal(getattr(reused, name), getattr(fresh, name), name)
+        np.testing.assert_array_equal(
+            getattr(reused.arrays, name), getattr(fresh.arrays, name), name
+        )
     assert reused.expanded == fresh.expanded and reused.generated == fresh.generated

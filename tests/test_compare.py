@@ -230,7 +230,8 @@ def test_table_one_on_the_paper_grid_derives_its_cell_from_the_robot(small_study
                 "AND expanded_nodes IS NOT NULL"
             )
         ]
-    assert f"case3 {min(lengths):.2f} to {max(lengths):.2f} m" in section
+    low, high = f"{min(lengths):.2f}", f"{max(lengths):.2f}"
+    assert (f"case3 {low} m" if low == high else f"case3 {low} to {high} m") in section
 
 
 def test_differences_speak_of_what_this_study_ran(small_study):

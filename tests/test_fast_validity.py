@@ -9,7 +9,8 @@ from ompl import base as ob
 
 from gridplan_ompl import GridplanInputError
 from gridplan_ompl.collision import FclValidityChecker
-from gridplan_ompl.grid import GridSpec, compute_grid_validity
+from gridplan_ompl.grid import GridSpec, ValidityGrid
+from gridplan_ompl.grid.validity import build
 from gridplan_ompl.problem import MOTION_CHECK_STEP
 
 
@@ -38,8 +39,10 @@ def window_si(model, low, high, checker_class):
     return si
 
 
-def never() -> bool:
-    return False
+def compute_grid_validity(si: ob.SpaceInformation, spec: GridSpec) -> ValidityGrid:
+    validity = ValidityGrid.undecided(spec)
+    assert build(si, validity)
+    return validity
 
 
 @pytest.mark.parametrize(
@@ -52,8 +55,8 @@ def never() -> bool:
 )
 def test_grid_validity_equals_ompls_state_by_state_checks(lab_model, low, high, resolution):
     spec = GridSpec.from_bounds(low, high, resolution)
-    fast = compute_grid_validity(window_si(lab_model, low, high, FclValidityChecker), spec, never)
-    slow = compute_grid_validity(window_si(lab_model, low, high, PerStateChecker), spec, never)
+    fast = compute_grid_validity(window_si(lab_model, low, high, FclValidityChecker), spec)
+    slow = compute_grid_validity(window_si(lab_model, low, high, PerStateChecker), spec)
     np.testing.assert_array_equal(fast.cell_valid, slow.cell_valid)
     np.testing.assert_array_equal(fast.move_valid, slow.move_valid)
     assert fast.cell_valid.any() and not fast.cell_valid.all()
@@ -94,7 +97,7 @@ def test_fcl_decides_only_positions_within_a_millimetre_of_contact(lab_model, la
     spec = GridSpec.from_bounds(*lab_world.bounds, 0.01)
     si = window_si(lab_model, *lab_world.bounds, FclValidityChecker)
     before = lab_model.fcl_queries
-    validity = compute_grid_validity(si, spec, never)
+    validity = compute_grid_validity(si, spec)
     fcl_queries = lab_model.fcl_queries - before
     moves = validity.certified_moves + validity.checked_moves
     # 1.3 M cells and 3.2 M moves between valid cells at 1 cm: a few thousand reach FCL
@@ -113,4 +116,4 @@ def test_a_checker_returning_the_wrong_number_of_radii_is_an_error(lab_model):
     si = window_si(lab_model, (1.0, 1.0), (2.0, 2.0), ShortRadiiChecker)
     spec = GridSpec.from_bounds((1.0, 1.0), (2.0, 2.0), 0.1)
     with pytest.raises(GridplanInputError, match=r"free_radii returned shape \(99,\) for 100"):
-        compute_grid_validity(si, spec, never)
+        compute_grid_validity(si, spec)

@@ -134,17 +134,18 @@ def test_jump_points_expand_diagonal_moves_first():
 
 
 @pytest.mark.parametrize("case", ["case2", "case3"])
-def test_lab_length_equals_modified_astar_with_far_fewer_expansions(case):
+def test_lab_grid_cost_equals_modified_astar_with_far_fewer_expansions(case):
     ss = make_setup(scenario=case)
     si = ss.getSpaceInformation()
-    lengths, expanded = {}, {}
+    costs, expanded = {}, {}
     for planner in (JumpPointSearch(si, resolution=0.05), ModifiedAStar(si, resolution=0.05)):
         ss.setPlanner(planner)
         assert ss.solve(10.0).getStatus() == EXACT
-        lengths[type(planner)] = ss.getSolutionPath().length()
+        costs[type(planner)] = planner.stats.grid_cost
         expanded[type(planner)] = planner.stats.expanded
         ss.clear()
-    assert lengths[JumpPointSearch] == pytest.approx(lengths[ModifiedAStar], abs=1e-9)
+    # Equally short on the grid (their cell paths may differ among equals).
+    assert costs[JumpPointSearch] == costs[ModifiedAStar]
     assert expanded[JumpPointSearch] < 0.15 * expanded[ModifiedAStar]
 
 

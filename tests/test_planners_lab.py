@@ -10,7 +10,6 @@ from ompl import geometric as og
 from ompl import tools as ot
 
 from gridplan_ompl import CollisionModel, FclValidityChecker, load_scenarios, make_setup
-from gridplan_ompl.batch_validity import POINTS_PER_CHUNK
 from gridplan_ompl.planners import (
     GridAStar,
     JumpAStar,
@@ -51,7 +50,12 @@ def test_lab_paths_are_valid_and_join_the_exact_start_and_goal(case, planner_cla
     if planner_class is JumpAStar:
         allowed |= {(2, 0), (0, 2), (2, 2)}
     assert {tuple(step) for step in steps} <= allowed
-    assert planner.stats.path_steps == len(centres) - 1
+    # The start and goal (off the cell centres here) go straight to the second and
+    # last-but-one cells of the search's path: the cells they were snapped to are not on it.
+    spec = planner.search_graph().spec
+    snapped = [spec.centre(*spec.cell_of(*point)) for point in (scenario.start, scenario.goal)]
+    assert not any(np.allclose(centre, point) for centre in snapped for point in centres)
+    assert planner.stats.path_steps == len(centres) + 1
     assert planner.stats.expanded > 0 and planner.stats.generated >= planner.stats.expanded
 
 
@@ -131,22 +135,44 @@ def test_unreachable_goal_is_infeasible_after_expanding_each_reachable_cell_once
     assert np.linalg.norm(expanded - np.array(CLOSET), axis=1).min() > 0.5  # behind its door
 
 
-def test_a_stop_request_during_the_validity_grid_stops_it_within_a_few_chunks():
+def test_setup_builds_the_grid_before_the_time_limit_starts():
     ss, checker = counting_setup(scenario="case2")
-    ss.setPlanner(ModifiedAStar(ss.getSpaceInformation(), resolution=0.01))  # 1450 x 910
-    polls = 0
-
-    def stop_after_three_polls() -> bool:
-        nonlocal polls
-        polls += 1
-        return polls > 3
-
-    status = ss.solve(ob.PlannerTerminationCondition(stop_after_three_polls))
+    planner = ModifiedAStar(ss.getSpaceInformation(), resolution=0.05)
+    ss.setPlanner(planner)
+    ss.setup()
+    built = checker.queries
+    assert built > 290 * 182  # every cell centre of the 5 cm grid, and then some moves
+    status = ss.solve(ob.PlannerTerminationCondition(lambda: True))
+    # The solve met its stop request before the search, not in the grid: it asked the
+    # checker only about its start and goal.
     assert status.getStatus() == ob.PlannerStatus.TIMEOUT
-    assert polls == 4
-    # Three chunks of the 1.3 million cells were checked before the fourth poll said stop
-    # (and a few cells by the planner's setup, which runs its kernels once).
-    assert 0 < checker.queries <= 3 * POINTS_PER_CHUNK + 100 < 0.05 * 1450 * 910
+    assert planner.stats.expanded == 0
+    assert 0 < checker.queries - built < 30  # the ends, their cells and their free radii
+
+
+def test_a_grid_build_cut_short_keeps_what_it_built_and_goes_on_from_there():
+    ss, checker = counting_setup(scenario="case2")
+    si = ss.getSpaceInformation()
+    planner = ModifiedAStar(si, resolution=0.01)  # 1450 x 910 cells, in blocks of 219 rows
+    ss.setPlanner(planner)
+    ss.setup()
+    whole = checker.queries
+    # A new checker after setup: the first solve builds its grid, and is cut short once
+    # it has finished a block of rows.
+    _, fresh = counting_setup(scenario="case2")
+    ss.setStateValidityChecker(fresh)
+
+    def stop_after_a_block() -> bool:
+        graph = planner.search_graph()
+        return graph is not None and graph.validity.built_rows > 0
+
+    status = ss.solve(ob.PlannerTerminationCondition(stop_after_a_block))
+    assert status.getStatus() == ob.PlannerStatus.TIMEOUT
+    validity = planner.search_graph().validity
+    assert 0 < validity.built_rows < 1450 and fresh.queries < whole / 2
+    # The next solve goes on from there: at most the block it was in is asked again.
+    assert ss.solve(60.0).getStatus() == EXACT
+    assert validity.complete and whole <= fresh.queries < whole + 219 * 910
 
 
 def test_valid_start_with_an_invalid_cell_centre_connects_to_a_neighbouring_centre(lab_model):
@@ -157,7 +183,9 @@ def test_valid_start_with_an_invalid_cell_centre_connects_to_a_neighbouring_cent
     assert ss.solve(5.0).getStatus() == EXACT
     points = path_points(ss.getSolutionPath())
     np.testing.assert_allclose(points[0], start)
-    assert np.abs(points[1] - np.array([8.825, 3.525])).max() <= 0.05 + 1e-9
+    # The path leaves by a neighbouring cell (or the one after it, straight away).
+    assert np.abs(points[1] - np.array([8.825, 3.525])).max() <= 0.1 + 1e-9
+    assert not np.allclose(points[1], (8.825, 3.525))
     assert ss.getSolutionPath().check()
 
 

@@ -78,7 +78,7 @@ def test_the_validity_grid_goes_with_its_setup():
     assert grid() is None
 
 
-def test_a_checker_that_cannot_be_weakly_referenced_gets_a_grid_per_planner():
+def test_a_checker_that_cannot_be_weakly_referenced_shares_one_grid_while_planners_hold_it():
     space = ob.RealVectorStateSpace(2)
     space.setBounds(0.0, 10.0)
     ss = og.SimpleSetup(space)
@@ -94,10 +94,9 @@ def test_a_checker_that_cannot_be_weakly_referenced_gets_a_grid_per_planner():
         ss.setPlanner(planner)
         assert ss.solve(5.0).getStatus() == EXACT
         grids.append(planner.search_graph().validity)
-    assert grids[0] is grids[2] and grids[0] is not grids[1]
-    assert grids[0].cell_valid.all()
-    # Another checker of that kind, set on the same setup: the planner's grids were the old
-    # checker's, so it computes new ones.
+    assert grids[0] is grids[1] is grids[2]
+    assert grids[0].cell_valid.any()
+    # Another checker of that kind, set on the same setup, gets a grid of its own.
     ss.setStateValidityChecker(ob.AllValidStateValidityChecker(si))
     ss.clear()
     ss.setPlanner(first)
@@ -169,7 +168,7 @@ def test_search_arrays_given_back_are_lent_again_reset_and_one_set_is_kept():
     planner = GridAStar(ss.getSpaceInformation(), resolution=1.0)
     ss.setPlanner(planner)
     assert ss.solve(5.0).getStatus() == ob.PlannerStatus.EXACT_SOLUTION
-    grid = SharedGrid(planner.search_graph().validity)
+    grid = SharedGrid(planner.search_graph().validity, tile=8)
     first, second = grid.borrow_search(), grid.borrow_search()
     assert first is not second
     first.counters[:] = 7

@@ -371,7 +371,7 @@ def test_a_failing_later_segment_is_split_along_its_own_cells(capfd):
     assert line in [text.partition(":")[2].strip() for text in log.splitlines()]
 
 
-def test_by_default_theta_star_is_lazy_with_a_bool_record_and_no_repairs_yet():
+def test_by_default_theta_star_is_lazy_with_no_repairs_yet():
     free = np.ones((6, 6), dtype=bool)
     ss = array_setup(free, (0, 0), (5, 3))
     si = ss.getSpaceInformation()
@@ -381,8 +381,6 @@ def test_by_default_theta_star_is_lazy_with_a_bool_record_and_no_repairs_yet():
     assert eager.expansion_rule is not lazy.expansion_rule
     assert default.repaired_segments == 0
     solve(ss, default)
-    marks = default.query_marks(default.search_graph(), 0, 1)
-    assert marks.dtype == np.bool_ and marks.shape == (36,) and not marks.any()
     default.repaired_segments = 3
     default.clear()
     assert default.repaired_segments == 0
@@ -397,6 +395,9 @@ def test_the_robot_radius_shapes_theta_stars_graph_as_modified_astars():
         planner = planner_class(ss.getSpaceInformation(), resolution=1.0, robot_radius=1.2)
         assert solve(ss, planner)[0] == EXACT
         graphs.append(planner.search_graph())
-    np.testing.assert_array_equal(graphs[0].accepted, graphs[1].accepted)
-    np.testing.assert_array_equal(graphs[0].move_ok, graphs[1].move_ok)
-    assert graphs[0].accepted.sum() < free.sum() - 50  # the radius removed cells
+    # Each graph is made ready where its search went: they agree wherever both are.
+    both = graphs[0].ready & graphs[1].ready
+    assert both.sum() > 100
+    np.testing.assert_array_equal(graphs[0].accepted[both], graphs[1].accepted[both])
+    np.testing.assert_array_equal(graphs[0].move_ok[:, both], graphs[1].move_ok[:, both])
+    assert graphs[0].accepted[both].sum() < both.sum() - 20  # the radius removed cells

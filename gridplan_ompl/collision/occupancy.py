@@ -11,6 +11,17 @@ free cells touch diagonally). Cells beyond the grid are all blocked or all free.
 The test is compiled (numba) and shared by the one-state and the batch queries, so they
 give the same answers. A distance raster of the blocked cells settles most queries
 without looking at the cells around the robot.
+
+A motion is checked as OMPL's discrete motion validator checks it, state by state at
+fractions k / segments, but without visiting every state: the distance from a point to
+a blocked square is convex along a segment, so a segment's state nearest a square is one
+of the two around the segment's point nearest it, and only a square that comes within
+the radius of the segment can make a state invalid. So for each blocked square the
+segment's swept disc reaches, a motion asks the disk test about those few states (the
+same test, the same floating-point states), or decides at once where the square lies
+deep inside the swept disc. ``free_radii`` gives each valid position the distance it may
+move and stay valid (the distance to the nearest blocked square less the radius), which
+certifies most grid moves without a motion check at all.
 """
 
 from __future__ import annotations
@@ -69,8 +80,8 @@ class OccupancyGrid:
 
 
 class OccupancyDiskModel:
-    """The disk test of one radius on one grid: ``is_valid``, ``are_valid`` and
-    ``interior_motions_valid`` (the batch protocols of ``batch_validity``)."""
+    """The disk test of one radius on one grid: ``is_valid``, and the batch queries of
+    ``batch_validity``: ``are_valid``, ``free_radii`` and ``interior_motions_valid``."""
 
     def __init__(self, grid: OccupancyGrid, radius: float) -> None:
         self.grid = grid
@@ -92,11 +103,19 @@ class OccupancyDiskModel:
         points = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
         return _positions_valid(points, *self._args)
 
+    def free_radii(self, points: np.ndarray) -> np.ndarray:
+        """For each row of an (N, 2) array: -inf where invalid, else a distance r >= 0 such
+        that every position closer than r is valid too; (N,) float."""
+        points = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
+        return _free_radii(points, *self._args)
+
     def interior_motions_valid(
         self, starts: np.ndarray, ends: np.ndarray, segments: int
     ) -> np.ndarray:
         """Are the states at fractions k / segments (0 < k < segments) of each straight
-        motion valid? The states are interpolated as OMPL's RealVectorStateSpace does."""
+        motion between valid positions valid? The states are interpolated as OMPL's
+        RealVectorStateSpace does, and the answers are those of asking ``is_valid`` about
+        each of them (the module's docstring says how fewer are asked)."""
         starts = np.ascontiguousarray(starts, dtype=float).reshape(-1, 2)
         ends = np.ascontiguousarray(ends, dtype=float).reshape(-1, 2)
         return _interiors_valid(starts, ends, int(segments), *self._args)
@@ -105,8 +124,13 @@ class OccupancyDiskModel:
 class OccupancyValidityChecker(ModelValidityChecker):
     """OMPL checker of the disk test, with the batch queries of ``batch_validity``."""
 
+    model: OccupancyDiskModel
+
     def __init__(self, si: ob.SpaceInformation, model: OccupancyDiskModel) -> None:
         super().__init__(si, model)
+
+    def free_radii(self, points: np.ndarray) -> np.ndarray:
+        return self.model.free_radii(points)
 
 
 def _clearance_cells(grid: OccupancyGrid) -> np.ndarray:
@@ -121,16 +145,14 @@ def _clearance_cells(grid: OccupancyGrid) -> np.ndarray:
     return np.ascontiguousarray(ndimage.distance_transform_edt(~padded)[1:-1, 1:-1])
 
 
+@numba.njit(cache=True)
 def _blocked_at(blocked, i, j, beyond_blocked):
     if 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]:
         return blocked[i, j]
     return beyond_blocked
 
 
-# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
-_blocked_at = numba.njit(cache=True)(_blocked_at)
-
-
+@numba.njit(cache=True)
 def _position_valid(x, y, blocked, clearance, x0, y0, resolution, radius, beyond_blocked):
     if not (math.isfinite(x) and math.isfinite(y)):
         return False
@@ -178,25 +200,19 @@ def _position_valid(x, y, blocked, clearance, x0, y0, resolution, radius, beyond
     return True
 
 
-_position_valid = numba.njit(cache=True)(_position_valid)
-
-
 # The window of cells is one cell wider on each side than the division says: rounding
 # may put a square's computed edge within the radius although the quotient says not.
+@numba.njit(cache=True)
 def _first_cell(x, radius, x0, resolution):
     return math.floor((x - radius - x0) / resolution) - 1
 
 
-_first_cell = numba.njit(cache=True)(_first_cell)
-
-
+@numba.njit(cache=True)
 def _end_cell(x, radius, x0, resolution):
     return math.floor((x + radius - x0) / resolution) + 2
 
 
-_end_cell = numba.njit(cache=True)(_end_cell)
-
-
+@numba.njit(cache=True)
 def _gap(x, low, high):
     """Distance from ``x`` to the interval [low, high] along one axis."""
     if x < low:
@@ -206,9 +222,7 @@ def _gap(x, low, high):
     return 0.0
 
 
-_gap = numba.njit(cache=True)(_gap)
-
-
+@numba.njit(cache=True)
 def _positions_valid(points, blocked, clearance, x0, y0, resolution, radius, beyond_blocked):
     valid = np.empty(points.shape[0], dtype=np.bool_)
     for k in range(points.shape[0]):
@@ -219,25 +233,175 @@ def _positions_valid(points, blocked, clearance, x0, y0, resolution, radius, bey
     return valid
 
 
-_positions_valid = numba.njit(cache=True)(_positions_valid)
+# A motion whose swept box is wider than this many cells is checked state by state.
+_MOST_CELLS_SWEPT = 64
 
 
+@numba.njit(cache=True)
 def _interiors_valid(
     starts, ends, segments, blocked, clearance, x0, y0, resolution, radius, beyond_blocked
 ):
     valid = np.ones(starts.shape[0], dtype=np.bool_)
     for m in range(starts.shape[0]):
-        sx, sy = starts[m, 0], starts[m, 1]
-        dx, dy = ends[m, 0] - sx, ends[m, 1] - sy
-        for k in range(1, segments):
-            t = k / segments
-            if not _position_valid(
-                sx + dx * t, sy + dy * t, blocked, clearance, x0, y0, resolution, radius,
-                beyond_blocked,
-            ):  # fmt: skip
-                valid[m] = False
-                break
+        valid[m] = _interior_valid(
+            starts[m, 0], starts[m, 1], ends[m, 0], ends[m, 1], segments, blocked, clearance,
+            x0, y0, resolution, radius, beyond_blocked,
+        )  # fmt: skip
     return valid
 
 
-_interiors_valid = numba.njit(cache=True)(_interiors_valid)
+@numba.njit(cache=True)
+def _interior_valid(
+    sx, sy, ex, ey, segments, blocked, clearance, x0, y0, resolution, radius, beyond_blocked
+):
+    """Are the states at k / segments (0 < k < segments) of the motion valid? For each
+    blocked square within reach, only the states around the motion's point nearest it
+    are asked (see the module's docstring)."""
+    if segments < 2:
+        return True
+    dx, dy = ex - sx, ey - sy
+    reach = radius + resolution
+    a0 = math.floor((min(sx, ex) - reach - x0) / resolution) - 1
+    a1 = math.floor((max(sx, ex) + reach - x0) / resolution) + 2
+    b0 = math.floor((min(sy, ey) - reach - y0) / resolution) - 1
+    b1 = math.floor((max(sy, ey) + reach - y0) / resolution) + 2
+    if a1 - a0 > _MOST_CELLS_SWEPT or b1 - b0 > _MOST_CELLS_SWEPT or dx == dy == 0.0:
+        return _states_valid(
+            sx, sy, dx, dy, 1, segments, segments, blocked, clearance, x0, y0, resolution,
+            radius, beyond_blocked,
+        )  # fmt: skip
+    # States this far apart along the motion: one lies within half of it of any point.
+    spacing = math.sqrt(dx * dx + dy * dy) / segments
+    for a in range(a0, a1):
+        for b in range(b0, b1):
+            if not _blocked_at(blocked, a, b, beyond_blocked):
+                continue
+            qx0, qy0 = x0 + a * resolution, y0 + b * resolution
+            qx1, qy1 = qx0 + resolution, qy0 + resolution
+            t, distance, first, last = _nearest_to_square(sx, sy, dx, dy, qx0, qy0, qx1, qy1)
+            if radius > 0.0:
+                if distance >= radius * (1.0 + _SHORTCUT_SLACK):
+                    continue
+                if distance + spacing / 2 < radius * (1.0 - _SHORTCUT_SLACK):
+                    return False
+                if not _states_around(
+                    t, sx, sy, dx, dy, segments, blocked, clearance, x0, y0, resolution,
+                    radius, beyond_blocked,
+                ):  # fmt: skip
+                    return False
+            elif first <= last:  # a point robot: the segment meets the closed square
+                for centre in (first, t, last):
+                    if not _states_around(
+                        centre, sx, sy, dx, dy, segments, blocked, clearance, x0, y0,
+                        resolution, radius, beyond_blocked,
+                    ):  # fmt: skip
+                        return False
+    return True
+
+
+@numba.njit(cache=True)
+def _states_around(
+    t, sx, sy, dx, dy, segments, blocked, clearance, x0, y0, resolution, radius, beyond_blocked
+):
+    """Are the motion's interior states next to fraction t (two either side) valid?"""
+    k = math.floor(t * segments)
+    return _states_valid(
+        sx, sy, dx, dy, max(1, k - 1), min(segments, k + 3), segments, blocked, clearance,
+        x0, y0, resolution, radius, beyond_blocked,
+    )  # fmt: skip
+
+
+@numba.njit(cache=True)
+def _states_valid(
+    sx, sy, dx, dy, first, end, segments, blocked, clearance, x0, y0, resolution, radius,
+    beyond_blocked,
+):  # fmt: skip
+    """Are the states k = first .. end - 1 of the motion valid, interpolated as OMPL's
+    RealVectorStateSpace does?"""
+    for k in range(first, end):
+        t = k / segments
+        if not _position_valid(
+            sx + dx * t, sy + dy * t, blocked, clearance, x0, y0, resolution, radius,
+            beyond_blocked,
+        ):  # fmt: skip
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _nearest_to_square(sx, sy, dx, dy, qx0, qy0, qx1, qy1):
+    """(t, distance, first, last) of the segment s + t d, 0 <= t <= 1, and the closed
+    square [qx0, qx1] x [qy0, qy1]: where it comes nearest the square and how near, and
+    the range of t over which it lies in the square (first > last where it misses it).
+    Where it passes through the square, t is the middle of that range."""
+    first, last = 0.0, 1.0
+    for start, step, low, high in ((sx, dx, qx0, qx1), (sy, dy, qy0, qy1)):
+        if step == 0.0:
+            if start < low or start > high:
+                first, last = 1.0, 0.0
+        else:
+            enter, leave = (low - start) / step, (high - start) / step
+            first = max(first, min(enter, leave))
+            last = min(last, max(enter, leave))
+    if first <= last:
+        return (first + last) / 2, 0.0, first, last
+    # Disjoint: the nearest points are an end of the segment or a corner of the square.
+    best_t, best = 0.0, _square_distance(sx, sy, qx0, qy0, qx1, qy1)
+    at_end = _square_distance(sx + dx, sy + dy, qx0, qy0, qx1, qy1)
+    if at_end < best:
+        best_t, best = 1.0, at_end
+    length_squared = dx * dx + dy * dy
+    for cx, cy in ((qx0, qy0), (qx1, qy0), (qx0, qy1), (qx1, qy1)):
+        t = min(1.0, max(0.0, ((cx - sx) * dx + (cy - sy) * dy) / length_squared))
+        gap = math.hypot(sx + dx * t - cx, sy + dy * t - cy)
+        if gap < best:
+            best_t, best = t, gap
+    return best_t, best, first, last
+
+
+@numba.njit(cache=True)
+def _square_distance(x, y, qx0, qy0, qx1, qy1):
+    return math.hypot(_gap(x, qx0, qx1), _gap(y, qy0, qy1))
+
+
+@numba.njit(cache=True)
+def _free_radii(points, blocked, clearance, x0, y0, resolution, radius, beyond_blocked):
+    radii = np.empty(points.shape[0])
+    for k in range(points.shape[0]):
+        radii[k] = _free_radius(
+            points[k, 0], points[k, 1], blocked, clearance, x0, y0, resolution, radius,
+            beyond_blocked,
+        )  # fmt: skip
+    return radii
+
+
+@numba.njit(cache=True)
+def _free_radius(x, y, blocked, clearance, x0, y0, resolution, radius, beyond_blocked):
+    """-inf where (x, y) is invalid; else how far it may move and stay valid: the
+    distance to the nearest blocked square less the radius (a little less, for rounding),
+    or a lower bound of it far from every blocked square, or 0 off the grid."""
+    if not _position_valid(x, y, blocked, clearance, x0, y0, resolution, radius, beyond_blocked):
+        return -np.inf
+    nx, ny = blocked.shape
+    i = math.floor((x - x0) / resolution)
+    j = math.floor((y - y0) / resolution)
+    if not (0 <= i < nx and 0 <= j < ny):
+        return 0.0
+    cells = clearance[i, j]
+    # The point lies within half a cell diagonal of its cell's centre, and every blocked
+    # square within half a diagonal of its own centre.
+    slack = _SHORTCUT_SLACK * (resolution + radius)
+    lower_bound = (cells - _SQRT2) * resolution - radius
+    if lower_bound > 2.0 * resolution:
+        return lower_bound - slack
+    # The nearest blocked square's centre is ``cells`` cells from the cell's; one nearer
+    # the point is at most 1.5 diagonals farther.
+    window = math.ceil(cells) + 3
+    nearest = np.inf
+    for a in range(i - window, i + window + 1):
+        dx = _gap(x, x0 + a * resolution, x0 + (a + 1) * resolution)
+        for b in range(j - window, j + window + 1):
+            if _blocked_at(blocked, a, b, beyond_blocked):
+                dy = _gap(y, y0 + b * resolution, y0 + (b + 1) * resolution)
+                nearest = min(nearest, math.sqrt(dx * dx + dy * dy))
+    return max(0.0, nearest - radius - slack)

@@ -1,6 +1,6 @@
-"""Regular grids over a 2D state space: cell geometry, cell and move validity."""
+"""Regular grids over a 2D state space: cell geometry, cell and move validity, move rules."""
 
 from .spec import GridSpec
-from .validity import GridValidity, compute_grid_validity
+from .validity import ValidityGrid
 
-__all__ = ["GridSpec", "GridValidity", "compute_grid_validity"]
+__all__ = ["GridSpec", "ValidityGrid"]

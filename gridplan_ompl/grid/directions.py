@@ -21,3 +21,7 @@ MOVE_COSTS = np.where((DIRECTIONS != 0).all(axis=1), math.sqrt(2.0), 1.0)
 def node_offsets(ny: int) -> np.ndarray:
     """Offset of each move between flattened cell indices ``i * ny + j``."""
     return DIRECTIONS[:, 0] * ny + DIRECTIONS[:, 1]
+
+
+# The move along (sign di + 1, sign dj + 1); -1 for no move.
+MOVE_ALONG = np.array([[6, 2, 5], [3, -1, 1], [7, 0, 4]], dtype=np.int64)

@@ -1,14 +1,19 @@
-"""GridPlanner: the OMPL planner protocol (solve, clear) shared by the grid planners.
+"""GridPlanner: the OMPL planner protocol (setup, solve, clear) shared by the grid planners.
 
-A subclass says only what its algorithm changes: which moves it allows between grid
-cells (``allowed_moves``, its move rule), which nodes an expansion offers
-(``expansion_rule``: the search loop's own single steps or a compiled rule it runs), any per-query
-marks that rule reads (``query_marks``) and the heuristic the paper gives it. Everything
-else lives here: snapping the start and goal to cells, the search graph (the planner's
-move rule over the validity grid that every planner on the same checker, space and
-resolution shares: see ``shared.py``; reused across ``clear()``/``solve()``), the
-resumable search with termination polling, the solution path and the per-solve
-statistics.
+A subclass says only what its algorithm changes: its graph rule (``graph_rule``: the
+move rule, the robot footprint and any per-node marks its expansion rule reads), which
+nodes an expansion offers (``expansion_rule``: the search loop's own single steps or a
+compiled rule it runs) and the heuristic the paper gives it. Everything else lives here:
+the validity grid that every planner on the same checker, space and resolution shares
+(``shared.py``), how it is decided (``setup`` builds it whole for a checker with batch
+queries; a search asks any other checker only about the cells it reaches), snapping the
+start and goal to cells, the resumable search with termination polling, the solution
+path from the exact start to the exact goal and the per-solve statistics.
+
+OMPL's convention holds: ``setup`` prepares and ``solve`` searches, so the time limit a
+user gives a solve is the search's. Whatever a solve had the checker decide is kept for
+the next, a solve cut off by its time limit included, and ``clear()`` forgets the
+search, not the checker's answers.
 """
 
 from __future__ import annotations
@@ -26,12 +31,13 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from .. import compilation
-from ..batch_validity import free_radii, motions_valid
+from ..batch_validity import BatchStateChecker, free_radii, motions_valid, offers
 from ..errors import GridplanInputError
-from ..grid import GridSpec, GridValidity, compute_grid_validity
-from ..grid.directions import MOVE_COSTS, node_offsets
+from ..grid import GridSpec, ValidityGrid
+from ..grid.validity import build
 from . import search
-from .shared import OwnGrids, SharedGrid, shared_grid
+from .graph import GraphRule, NotReady, SearchGraph
+from .shared import SharedGrid, shared_grid
 
 HEURISTICS = {"octile": search.OCTILE, "euclidean": search.EUCLIDEAN}
 _PAPER_HEURISTICS = {"half_manhattan": search.HALF_MANHATTAN, "euclidean": search.EUCLIDEAN}
@@ -39,14 +45,14 @@ _PAPER_HEURISTICS = {"half_manhattan": search.HALF_MANHATTAN, "euclidean": searc
 # Nodes expanded between termination-condition polls: 5-12 ms of search on the lab.
 _EXPANSIONS_PER_POLL = 20_000
 
-_NO_MARKS = np.zeros(0, dtype=np.bool_)
-
 
 @dataclass
 class SearchStats:
     """What one ``solve`` did. ``grid_cost`` is in the paper's units: 10 per orthogonal
     step, 14 per diagonal step (a two-cell jump counts 20 or 28); a segment at any other
-    angle (an any-angle planner's) counts 10 per cell of its Euclidean length."""
+    angle (an any-angle planner's) counts 10 per cell of its Euclidean length.
+    ``validity_time`` is the time the solve spent having cells and moves decided,
+    ``search_time`` the rest of its search."""
 
     expanded: int = 0
     generated: int = 0
@@ -56,23 +62,6 @@ class SearchStats:
     search_time: float = 0.0
 
 
-@dataclass(frozen=True)
-class SearchGraph:
-    """A validity grid under one planner's move rule: the graph its search runs on."""
-
-    validity: GridValidity
-    accepted: np.ndarray  # (nx, ny) bool: cells a path may use
-    move_ok: np.ndarray  # (8, nodes) bool, C-contiguous: move d from node n is allowed
-
-    @property
-    def spec(self) -> GridSpec:
-        return self.validity.spec
-
-    def node(self, cell: tuple[int, int]) -> int:
-        """The flattened index ``i * ny + j`` of cell (i, j)."""
-        return cell[0] * self.spec.shape[1] + cell[1]
-
-
 class _Stop(Exception):
     """Ends a solve early with an OMPL status and a line for OMPL's log."""
 
@@ -80,6 +69,19 @@ class _Stop(Exception):
         super().__init__(message)
         self.status = status
         self.log = log
+
+
+class _Timer:
+    """Adds up the wall time spent inside ``with`` blocks."""
+
+    def __init__(self) -> None:
+        self.seconds = 0.0
+
+    def __enter__(self) -> None:
+        self._started = time.perf_counter()
+
+    def __exit__(self, *exception: object) -> None:
+        self.seconds += time.perf_counter() - self._started
 
 
 class GridPlanner(ob.Planner):
@@ -106,19 +108,17 @@ class GridPlanner(ob.Planner):
         self.heuristic = heuristic
         self.stats = SearchStats()
         self.last_path: np.ndarray | None = None  # (K, 2) waypoints of the last solution
+        # (K, 2) centres of the cells its search went through, from the start's to the goal's
+        self.last_cells: np.ndarray | None = None
+        self._grid: SharedGrid | None = None
         self._graph: SearchGraph | None = None
-        self._own_grids = OwnGrids()
         self._expanded_nodes: np.ndarray | None = None
 
     # Subclass hooks -------------------------------------------------------------------
 
-    def allowed_moves(self, validity: GridValidity) -> tuple[np.ndarray, np.ndarray]:
-        """(accepted cells (nx, ny), allowed moves (8, nx, ny)) under this planner's rules."""
+    def graph_rule(self) -> GraphRule:
+        """How this planner's graph follows from the validity grid."""
         raise NotImplementedError
-
-    def query_marks(self, graph: SearchGraph, start: int, goal: int) -> np.ndarray:
-        """The per-node array the expansion rule reads as ``marks`` for this query."""
-        return _NO_MARKS
 
     def solution_nodes(
         self, graph: SearchGraph, state: search.SearchState, goal: int
@@ -132,19 +132,31 @@ class GridPlanner(ob.Planner):
 
     def setup(self) -> None:
         super().setup()
-        self._warm_up()
+        # An exception escaping into OMPL would abort a whole Benchmark: the solve that
+        # follows meets the same fault and reports it as a crash.
+        try:
+            self._warm_up()
+            graph = self._current_graph()
+            if self._builds_whole(graph):
+                self._build(graph, _never)
+        except Exception as error:
+            ou.OMPL_ERROR(f"{self.getName()}: setup failed: {type(error).__name__}: {error}")
         compilation.report(ou.OMPL_INFORM)
 
     def clear(self) -> None:
         super().clear()
         self.stats = SearchStats()
         self._expanded_nodes = None
-        self.last_path = None
+        self.last_path = self.last_cells = None
 
-    def solve(self, ptc: ob.PlannerTerminationCondition) -> ob.PlannerStatus:
+    def solve(self, condition: ob.PlannerTerminationCondition | float) -> ob.PlannerStatus:
+        """Plan until ``condition`` (a termination condition, or seconds, as OMPL's
+        planners take either) holds or the search ends."""
+        if not isinstance(condition, ob.PlannerTerminationCondition):
+            condition = ob.timedPlannerTerminationCondition(float(condition))
         # An exception escaping into OMPL would abort a whole Benchmark: report a crash.
         try:
-            return ob.PlannerStatus(self._solve(ptc))
+            return ob.PlannerStatus(self._solve(condition))
         except Exception as error:
             # OMPL's console cuts a message at 1 KB: the exception first, then its trace.
             ou.OMPL_ERROR(
@@ -166,7 +178,7 @@ class GridPlanner(ob.Planner):
 
     # The solve, step by step ----------------------------------------------------------
 
-    def _warm_up(self) -> None:  # pragma: no mutate block
+    def _warm_up(self) -> None:
         """Run each compiled kernel a solve runs once, on at most 2 x 2 cells mid-grid.
 
         OMPL calls ``setup`` before a solve's time limit starts (SimpleSetup before each
@@ -178,46 +190,56 @@ class GridPlanner(ob.Planner):
         cells = np.minimum(whole.shape, 2)
         low = whole.low + (np.array(whole.shape) - cells) // 2 * self.resolution
         spec = GridSpec.from_bounds(low, low + cells * self.resolution, self.resolution)
-        validity = compute_grid_validity(si, spec, lambda: False)
-        if validity is None:
-            return
-        # A motion checked state by state too, whether or not the cells' radii certify it.
-        centres = spec.cell_centres().reshape(-1, 2)
-        motions_valid(si, centres[:1], centres[-1:])
-        accepted, move_ok = self.allowed_moves(validity)
-        graph = SearchGraph(validity, accepted, np.ascontiguousarray(move_ok.reshape(8, -1)))
-        ny, last = spec.shape[1], spec.cell_count - 1
+        validity = ValidityGrid.undecided(spec)
+        if offers(si.getStateValidityChecker(), BatchStateChecker):
+            build(si, validity)
+        graph = SearchGraph(validity, self.graph_rule(), tile=2)
+        graph.make_all_ready(si)
+        last = spec.cell_count - 1
         state = search.SearchState(spec.cell_count)
-        search.search_kernel(
-            self.expansion_rule, graph.move_ok, self.query_marks(graph, 0, last),
-            node_offsets(ny), MOVE_COSTS, 0, last, ny, self._heuristic_kind, 4, state.arrays,
-        )  # fmt: skip
+        query = search.Query(0, last, self._heuristic_kind)
+        search.search_kernel(self.expansion_rule, graph.arrays, query, state.arrays, 4)
         # The start is its own parent: a path of one node, whatever the search found.
         self.solution_nodes(graph, state, 0)
 
+    def _current_graph(self) -> SearchGraph:
+        """This planner's graph over the shared grid of the current checker."""
+        self._grid = shared_grid(self.getSpaceInformation(), self.resolution)
+        self._graph = self._grid.graph(self.graph_rule())
+        return self._graph
+
+    def _builds_whole(self, graph: SearchGraph) -> bool:
+        """Is the graph built whole before searching (a checker with batch queries)?"""
+        checker = self.getSpaceInformation().getStateValidityChecker()
+        return offers(checker, BatchStateChecker) and not graph.complete
+
+    def _build(self, graph: SearchGraph, should_stop: Callable[[], bool]) -> bool:
+        si = self.getSpaceInformation()
+        return build(si, graph.validity, should_stop) and graph.make_all_ready(si, should_stop)
+
     def _solve(self, ptc: ob.PlannerTerminationCondition) -> int:
         self.stats = SearchStats()
-        self.last_path = None
+        self.last_path = self.last_cells = None
         self._expanded_nodes = None
+        validity_timer = _Timer()
+        started = time.perf_counter()
         try:
             start, goal = self._query()
-            started = time.perf_counter()
-            grid = self._shared_grid(ptc)
-            graph = self._graph_on(grid)
-            self.stats.validity_time = time.perf_counter() - started
-            started = time.perf_counter()
-            try:
-                start_node, goal_node = self._end_nodes(graph, start, goal)
-                nodes = self._search(grid, graph, start_node, goal_node, ptc)
-            finally:
-                self.stats.search_time = time.perf_counter() - started
+            graph = self._current_graph()
+            with validity_timer:
+                if self._builds_whole(graph) and not self._build(graph, ptc):
+                    raise _Stop(ob.PlannerStatus.TIMEOUT)
+            start_node, goal_node = self._end_nodes(graph, start, goal, ptc, validity_timer)
+            nodes = self._search(graph, start_node, goal_node, ptc, validity_timer)
+            self._add_solution(graph, nodes, start, goal)
         except _Stop as stop:
             if str(stop):
                 stop.log(f"{self.getName()}: {stop}")
             return stop.status
         finally:
+            self.stats.validity_time = validity_timer.seconds
+            self.stats.search_time = time.perf_counter() - started - validity_timer.seconds
             compilation.report(ou.OMPL_INFORM)
-        self._add_solution(graph, nodes, start, goal)
         return ob.PlannerStatus.EXACT_SOLUTION
 
     def _query(self) -> tuple[ob.State, ob.State]:
@@ -242,41 +264,35 @@ class GridPlanner(ob.Planner):
             raise _Stop(ob.PlannerStatus.INVALID_GOAL, "the goal is invalid or out of bounds")
         return start, goal_state
 
-    def _shared_grid(self, ptc: ob.PlannerTerminationCondition) -> SharedGrid:
-        """The validity grid of the current space and checker that every planner
-        instance on them shares, built by the first that needs it."""
-        grid = shared_grid(self.getSpaceInformation(), self.resolution, ptc, self._own_grids)
-        if grid is None:
-            raise _Stop(ob.PlannerStatus.TIMEOUT)
-        return grid
-
-    def _graph_on(self, grid: SharedGrid) -> SearchGraph:
-        """This planner's graph over ``grid``, built on first use and whenever the grid
-        changes."""
-        if self._graph is None or self._graph.validity is not grid.validity:
-            accepted, move_ok = self.allowed_moves(grid.validity)
-            self._graph = SearchGraph(
-                validity=grid.validity,
-                accepted=accepted,
-                move_ok=np.ascontiguousarray(move_ok.reshape(8, -1)),
-            )
-        return self._graph
-
-    def _end_nodes(self, graph: SearchGraph, start: ob.State, goal: ob.State) -> tuple[int, int]:
+    def _end_nodes(
+        self,
+        graph: SearchGraph,
+        start: ob.State,
+        goal: ob.State,
+        ptc: ob.PlannerTerminationCondition,
+        validity_timer: _Timer,
+    ) -> tuple[int, int]:
         """The nodes the start leaves from and the goal is reached from."""
-        start_cell = self._connect(graph, start, towards_cell=True)
-        if start_cell is None:
-            raise _Stop(ob.PlannerStatus.INVALID_START, "the start reaches no free grid cell")
-        goal_cell = self._connect(graph, goal, towards_cell=False)
-        if goal_cell is None:
-            raise _Stop(ob.PlannerStatus.INVALID_GOAL, "the goal reaches no free grid cell")
-        return graph.node(start_cell), graph.node(goal_cell)
+        si = self.getSpaceInformation()
+        cells = []
+        ends = ((start, ob.PlannerStatus.INVALID_START), (goal, ob.PlannerStatus.INVALID_GOAL))
+        for state, invalid in ends:
+            home = graph.spec.cell_of(state[0], state[1])
+            with validity_timer:
+                if home is not None and not graph.make_ready_around(si, home, ptc):
+                    raise _Stop(ob.PlannerStatus.TIMEOUT)
+            cell = self._connect(graph, state, towards_cell=state is start)
+            if cell is None:
+                end = "start" if state is start else "goal"
+                raise _Stop(invalid, f"the {end} reaches no free grid cell")
+            cells.append(graph.node(cell))
+        return cells[0], cells[1]
 
     def _connect(
         self, graph: SearchGraph, state: ob.State, towards_cell: bool
     ) -> tuple[int, int] | None:
         """The cell whose centre the state reaches by a valid motion: its own cell if it
-        can, else the nearest of the eight neighbouring cells.
+        can, else the nearest of the eight neighbouring cells (which must be ready).
 
         A motion shorter than the free radii of its two ends together is valid without a
         check (every state on it is within one of them); ``si.checkMotion`` decides the
@@ -313,47 +329,71 @@ class GridPlanner(ob.Planner):
 
     def _search(
         self,
-        grid: SharedGrid,
         graph: SearchGraph,
         start: int,
         goal: int,
         ptc: ob.PlannerTerminationCondition,
+        validity_timer: _Timer,
     ) -> np.ndarray:
-        """The nodes of the path from ``start`` to ``goal``, polling ``ptc`` as it goes."""
-        ny = graph.spec.shape[1]
-        marks = self.query_marks(graph, start, goal)
-        offsets = node_offsets(ny)
-        state = grid.borrow_search()
+        """The nodes of the path from ``start`` to ``goal``, polling ``ptc`` as it goes and
+        making ready the tiles the search reaches."""
+        assert self._grid is not None
+        si = self.getSpaceInformation()
+        query = search.Query(start, goal, self._heuristic_kind)
+        state = self._grid.borrow_search()
         try:
             outcome = search.RUNNING
-            while outcome == search.RUNNING and not ptc():
-                outcome = search.search_kernel(
-                    self.expansion_rule, graph.move_ok, marks, offsets, MOVE_COSTS, start,
-                    goal, ny, self._heuristic_kind, _EXPANSIONS_PER_POLL, state.arrays,
-                )  # fmt: skip
+            while outcome in (search.RUNNING, search.NEEDS) and not ptc():
+                if outcome == search.NEEDS:
+                    with validity_timer:
+                        if not graph.make_ready_at(si, state.needed, ptc):
+                            break
+                outcome = search.run_search(
+                    self.expansion_rule, graph.arrays, query, state.arrays, _EXPANSIONS_PER_POLL
+                )
             self.stats.expanded, self.stats.generated = state.expanded, state.generated
             self._expanded_nodes = state.expanded_nodes()
             if outcome == search.FOUND:
-                return self.solution_nodes(graph, state, goal)
+                return self._ready_solution(graph, state, goal, ptc, validity_timer)
         finally:
-            grid.return_search(state)
-        if outcome == search.RUNNING:
-            raise _Stop(ob.PlannerStatus.TIMEOUT)
-        raise _Stop(
-            ob.PlannerStatus.INFEASIBLE, "no path found (reachable cells exhausted)", ou.OMPL_INFORM
-        )
+            self._grid.return_search(state)
+        if outcome == search.EXHAUSTED:
+            raise _Stop(
+                ob.PlannerStatus.INFEASIBLE,
+                "no path found (reachable cells exhausted)",
+                ou.OMPL_INFORM,
+            )
+        raise _Stop(ob.PlannerStatus.TIMEOUT)
+
+    def _ready_solution(
+        self,
+        graph: SearchGraph,
+        state: search.SearchState,
+        goal: int,
+        ptc: ob.PlannerTerminationCondition,
+        validity_timer: _Timer,
+    ) -> np.ndarray:
+        """``solution_nodes``, making ready what it needs to read (a planner that
+        refines its path may look at nodes the search did not)."""
+        si = self.getSpaceInformation()
+        while True:
+            try:
+                return self.solution_nodes(graph, state, goal)
+            except NotReady as missing:
+                with validity_timer:
+                    if ptc() or not graph.make_ready_at(si, missing.node, ptc):
+                        raise _Stop(ob.PlannerStatus.TIMEOUT) from None
 
     def _add_solution(
         self, graph: SearchGraph, nodes: np.ndarray, start: ob.State, goal: ob.State
     ) -> None:
-        """Record the path start -> cell centres -> goal with OMPL, and its statistics."""
+        """Record the path from the exact start through the cell centres to the exact
+        goal with OMPL, and its statistics."""
         si = self.getSpaceInformation()
-        waypoints = np.concatenate(
-            [[(start[0], start[1])], graph.spec.node_centres(nodes), [(goal[0], goal[1])]]
+        self.last_cells = graph.spec.node_centres(nodes)
+        self.last_path = _with_true_ends(
+            si, (start[0], start[1]), self.last_cells, (goal[0], goal[1])
         )
-        # A cell centre equal to the exact start or goal would be a zero-length move.
-        keep = np.concatenate([[True], (np.diff(waypoints, axis=0) != 0).any(axis=1)])
-        self.last_path = waypoints[keep]
         path = og.PathGeometric(si)
         waypoint = si.allocState()
         for x, y in self.last_path.tolist():
@@ -361,6 +401,35 @@ class GridPlanner(ob.Planner):
             path.append(waypoint)
         self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
         self.stats.path_steps, self.stats.grid_cost = _grid_steps(nodes, graph.spec.shape[1])
+
+
+def _never() -> bool:
+    return False
+
+
+def _with_true_ends(
+    si: ob.SpaceInformation,
+    start: tuple[float, float],
+    centres: np.ndarray,
+    goal: tuple[float, float],
+) -> np.ndarray:
+    """The waypoints start, cell centres, goal. The first centre is that of the cell the
+    start was snapped to: it is dropped where it is the start itself, or where the start
+    goes straight to the next waypoint by a valid motion (no detour, no turn back); the
+    last centre likewise for the goal."""
+    waypoints = [np.asarray(start, dtype=float), *centres, np.asarray(goal, dtype=float)]
+    for first in (True, False):
+        # Indices of the end, its cell's centre and the waypoint beyond it.
+        end, snapped, beyond = (0, 1, 2) if first else (-1, -2, -3)
+        if len(waypoints) < 3:
+            break
+        if (waypoints[snapped] == waypoints[end]).all():
+            del waypoints[snapped]
+            continue
+        ends = (waypoints[end], waypoints[beyond])
+        if motions_valid(si, *(ends if first else ends[::-1]))[0]:
+            del waypoints[snapped]
+    return np.array(waypoints)
 
 
 def _grid_steps(nodes: np.ndarray, ny: int) -> tuple[int, int]:

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import numpy as np
 from ompl import base as ob
 
-from ..grid import GridValidity
+from ..grid.moves import ANY_MOVE
 from . import search
 from .base import GridPlanner
+from .graph import GraphRule
 
 
 class GridAStar(GridPlanner):
@@ -33,6 +33,6 @@ class GridAStar(GridPlanner):
     ) -> None:
         super().__init__(si, resolution=resolution, heuristic=heuristic)
 
-    def allowed_moves(self, validity: GridValidity) -> tuple[np.ndarray, np.ndarray]:
-        """Every valid move between two valid cells: the validity grid's own arrays."""
-        return validity.cell_valid, validity.move_valid
+    def graph_rule(self) -> GraphRule:
+        """Every valid move between two valid cells."""
+        return GraphRule(moves=ANY_MOVE, footprint_cells=0.0)

@@ -2,62 +2,79 @@
 
 from __future__ import annotations
 
-import numpy as np
+import numba
 
 from ..grid.directions import DIRECTIONS
-from ..grid.moves import neighbour
+from ..grid.moves import NO_CORNER_CUTTING
 from . import search
-from .base import SearchGraph
+from .graph import GraphRule, MarksRule
 from .modified_astar import ModifiedAStar
 
 
-def two_cell_jumps(
-    current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
-):
+@numba.njit(inline="always")
+def _is_key(node, start, goal, ny, frontier):
+    """Is ``node`` a key cell: on the two-cell lattice through the start, on the frontier
+    or the goal?"""
+    on_lattice = (node // ny - start // ny) % 2 == 0 and (node % ny - start % ny) % 2 == 0
+    return on_lattice or frontier[node] != 0 or node == goal
+
+
+def two_cell_jumps(current, graph, query, state, offers):
     """The paper's jump: in each allowed direction, the key cell two steps away over the
     cell in between (both steps allowed), and the adjacent cell if it is a key cell.
-    ``marks`` holds the key cells."""
+    ``graph.marks`` holds the frontier cells."""
+    moves, frontier, ready, offsets, costs, ny = graph
+    start, goal = query.start, query.goal
     count = 0
     for d in range(8):
-        if not move_ok[d, current]:
+        if not (moves[current] >> d) & 1:
             continue
         near = current + offsets[d]
-        far = near + offsets[d]
-        if move_ok[d, near] and marks[far]:
-            out_node[count] = far
-            out_via[count] = current
-            out_cost[count] = 2.0 * costs[d]
-            count += 1
-        if marks[near]:
-            out_node[count] = near
-            out_via[count] = current
-            out_cost[count] = costs[d]
+        if not ready[near]:
+            return -(near + 1)
+        if (moves[near] >> d) & 1:
+            far = near + offsets[d]
+            if not ready[far]:
+                return -(far + 1)
+            if _is_key(far, start, goal, ny, frontier):
+                offers.node[count] = far
+                offers.via[count] = current
+                offers.cost[count] = 2.0 * costs[d]
+                count += 1
+        if _is_key(near, start, goal, ny, frontier):
+            offers.node[count] = near
+            offers.via[count] = current
+            offers.cost[count] = costs[d]
             count += 1
     return count
 
 
-def frontier_cells(move_ok: np.ndarray) -> np.ndarray:
-    """Cells where some move among the cells of their 3 x 3 neighbourhood is not allowed.
+@numba.njit(cache=True)
+def frontier_cells(graph, accepted, nx, rectangle):
+    """Mark in ``graph.marks`` the cells of ``rectangle`` where some move among the cells
+    of their 3 x 3 neighbourhood is not allowed (a cell beyond the grid allows none).
 
     Away from the frontier every move between neighbours is allowed, which is what makes
     skipping cells there safe. Cells next to a blocked cell or the grid border are
     frontier cells.
     """
-    interior = np.ones(move_ok.shape[1:], dtype=bool)
-    for ai in (-1, 0, 1):
-        for aj in (-1, 0, 1):
-            for d, (di, dj) in enumerate(DIRECTIONS):
-                if abs(ai + di) <= 1 and abs(aj + dj) <= 1:
-                    interior &= neighbour(move_ok[d], ai, aj)
-    return ~interior
+    moves, ny = graph.moves, graph.ny
+    i0, i1, j0, j1 = rectangle
+    for i in range(i0, i1):
+        for j in range(j0, j1):
+            frontier = False
+            for ai in range(-1, 2):
+                for aj in range(-1, 2):
+                    a, b = i + ai, j + aj
+                    inside = 0 <= a < nx and 0 <= b < ny
+                    for d in range(8):
+                        within = abs(ai + DIRECTIONS[d, 0]) <= 1 and abs(aj + DIRECTIONS[d, 1]) <= 1
+                        if within and (not inside or not (moves[a * ny + b] >> d) & 1):
+                            frontier = True
+            graph.marks[i * ny + j] = frontier
 
 
-def key_cells(frontier: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> np.ndarray:
-    """(nx, ny) bool: the two-cell lattice through ``start``, the frontier and the goal."""
-    key = frontier.copy()
-    key[start[0] % 2 :: 2, start[1] % 2 :: 2] = True
-    key[goal] = True
-    return key
+_FRONTIER = MarksRule(frontier_cells, reach=1)
 
 
 class JumpAStar(ModifiedAStar):
@@ -73,7 +90,7 @@ class JumpAStar(ModifiedAStar):
 
     The literal rule is incomplete: landing only on every other cell, it misses side
     openings and goals of the other parity. Our completeness rule makes the searched
-    nodes the *key cells* (``key_cells``): the lattice of cells an even number of steps
+    nodes the *key cells* (``_is_key``): the lattice of cells an even number of steps
     from the start along both axes, every frontier cell (``frontier_cells``: a cell
     around which some move between neighbours is not allowed, e.g. one touching an
     obstacle) and the goal. From a node, a direction offers the cell two steps away if
@@ -96,12 +113,7 @@ class JumpAStar(ModifiedAStar):
     """
 
     expansion_rule = search.expansion_rule(two_cell_jumps)
-    _frontier: tuple[SearchGraph, np.ndarray] | None = None
 
-    def query_marks(self, graph: SearchGraph, start: int, goal: int) -> np.ndarray:
-        """The key cells of this query, flattened."""
-        if self._frontier is None or self._frontier[0] is not graph:
-            self._frontier = (graph, frontier_cells(graph.move_ok.reshape(8, *graph.spec.shape)))
-        ny = graph.spec.shape[1]
-        cells = key_cells(self._frontier[1], divmod(start, ny), divmod(goal, ny))
-        return cells.reshape(-1)
+    def graph_rule(self) -> GraphRule:
+        """ModifiedAStar's moves, with the frontier cells marked."""
+        return GraphRule(NO_CORNER_CUTTING, self.robot_radius / self.resolution, _FRONTIER)

@@ -5,9 +5,10 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ..grid.moves import forbid_corner_cutting, moves_between
+from ..grid.directions import DIRECTIONS, MOVE_ALONG
+from ..grid.moves import NO_CORNER_CUTTING, cells_allow
 from . import search
-from .base import SearchGraph
+from .graph import GraphRule, MarksRule, SearchGraph
 from .modified_astar import ModifiedAStar
 
 # Moves are indexed as in grid.directions: E, N, W, S, then NE, NW, SW, SE.
@@ -17,54 +18,59 @@ _ACROSS = np.array([(1, 3), (2, 0), (3, 1), (0, 2)], dtype=np.int64)
 # at right angles); the straight moves a diagonal d is made of: _PARTS[d - 4].
 _DIAGONAL = np.array([[-1, 4, -1, 7], [4, -1, 5, -1], [-1, 5, -1, 6], [7, -1, 6, -1]])
 _PARTS = np.array([(0, 1), (2, 1), (2, 3), (0, 3)], dtype=np.int64)
-# The move along (sign di + 1, sign dj + 1).
-_MOVE_ALONG = np.array([[6, 2, 5], [3, -1, 1], [7, 0, 4]], dtype=np.int64)
 
-# What a jump that runs into a blocked move returns instead of a node.
+# What a jump that runs into a blocked move returns instead of a node; what one that
+# reaches a node that is not ready returns (with that node in place of its steps).
 _NO_JUMP = -1
+_NOT_READY = -2
 
 # Cells this close (in moves) to an irregular move are searched without pruning: every
 # path the pruning rule compares at a cell runs within two cells of it.
 _RULE_REACH = 2
 
 
-def _jump_straight(node, d, goal, move_ok, irregular, offsets):
+@numba.njit(inline="always")
+def _allows(moves, d, node):
+    return (moves[node] >> d) & 1
+
+
+@numba.njit(inline="always")
+def _jump_straight(node, d, goal, graph):
     """(jump point, steps) of the straight jump along move d that has just entered
-    ``node``, or (_NO_JUMP, steps) where it runs into a blocked move."""
+    ``node``, (_NO_JUMP, steps) where it runs into a blocked move, or (_NOT_READY, m)
+    where it must read node m, which is not ready."""
+    moves, irregular, ready, offsets = graph.moves, graph.marks, graph.ready, graph.offsets
     steps = 1
     across_a, across_b = _ACROSS[d, 0], _ACROSS[d, 1]
     while True:
+        if not ready[node]:
+            return _NOT_READY, node
         if node == goal or irregular[node]:
             return node, steps
         behind = node - offsets[d]
         # A side cell is a forced neighbour when the cell behind us cannot step to it.
-        if move_ok[across_a, node] and not move_ok[across_a, behind]:
+        if _allows(moves, across_a, node) and not _allows(moves, across_a, behind):
             return node, steps
-        if move_ok[across_b, node] and not move_ok[across_b, behind]:
+        if _allows(moves, across_b, node) and not _allows(moves, across_b, behind):
             return node, steps
-        if not move_ok[d, node]:
+        if not _allows(moves, d, node):
             return _NO_JUMP, steps
         node += offsets[d]
         steps += 1
 
 
-# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
-_jump_straight = numba.njit(inline="always")(_jump_straight)
-
-
-def _offer(node, via, cost, count, out):
-    out_node, out_via, out_cost = out
-    out_node[count] = node
-    out_via[count] = via
-    out_cost[count] = cost
+@numba.njit(inline="always")
+def _offer(node, via, cost, count, offers):
+    offers.node[count] = node
+    offers.via[count] = via
+    offers.cost[count] = cost
     return count + 1
 
 
-_offer = numba.njit(inline="always")(_offer)
-
-
-def _offer_jumps(current, e, later, count, goal, move_ok, irregular, offsets, costs, out):
-    """Offer the jump points move e from ``current`` leads to; the new offer count.
+@numba.njit(inline="always")
+def _offer_jumps(current, e, later, count, goal, graph, offers):
+    """Offer the jump points move e from ``current`` leads to; the new offer count, or
+    -(m + 1) where the jump must read node m, which is not ready.
 
     A straight move leads to at most one. A diagonal scan offers, from each diagonal
     cell whose straight jumps along the diagonal's parts find jump points, those jump
@@ -74,45 +80,52 @@ def _offer_jumps(current, e, later, count, goal, move_ok, irregular, offsets, co
     offer for each of the ``later`` moves still to try, the diagonal cell is offered
     instead and the scan ends there.
     """
-    if e < 0 or not move_ok[e, current]:
+    moves, irregular, ready, offsets, costs = (
+        graph.moves, graph.marks, graph.ready, graph.offsets, graph.costs
+    )  # fmt: skip
+    if e < 0 or not _allows(moves, e, current):
         return count
     node = current + offsets[e]
     if e < 4:
-        node, steps = _jump_straight(node, e, goal, move_ok, irregular, offsets)
+        node, steps = _jump_straight(node, e, goal, graph)
+        if node == _NOT_READY:
+            return -(steps + 1)
         if node == _NO_JUMP:
             return count
-        return _offer(node, current, steps * costs[e], count, out)
+        return _offer(node, current, steps * costs[e], count, offers)
     part_a, part_b = _PARTS[e - 4, 0], _PARTS[e - 4, 1]
     steps = 1
     while True:
+        if not ready[node]:
+            return -(node + 1)
         diagonal_cost = steps * costs[e]
         if node == goal or irregular[node]:
-            return _offer(node, current, diagonal_cost, count, out)
+            return _offer(node, current, diagonal_cost, count, offers)
         end_a, steps_a = _NO_JUMP, 0
-        if move_ok[part_a, node]:
-            ahead = node + offsets[part_a]
-            end_a, steps_a = _jump_straight(ahead, part_a, goal, move_ok, irregular, offsets)
+        if _allows(moves, part_a, node):
+            end_a, steps_a = _jump_straight(node + offsets[part_a], part_a, goal, graph)
+            if end_a == _NOT_READY:
+                return -(steps_a + 1)
         end_b, steps_b = _NO_JUMP, 0
-        if move_ok[part_b, node]:
-            ahead = node + offsets[part_b]
-            end_b, steps_b = _jump_straight(ahead, part_b, goal, move_ok, irregular, offsets)
+        if _allows(moves, part_b, node):
+            end_b, steps_b = _jump_straight(node + offsets[part_b], part_b, goal, graph)
+            if end_b == _NOT_READY:
+                return -(steps_b + 1)
         # int(): in a pure-Python run numpy's bool + bool is a logical or.
         found = int(end_a != _NO_JUMP) + int(end_b != _NO_JUMP)
         if found > 0 and count + found + 1 + later > search.MAX_OFFERS:
-            return _offer(node, current, diagonal_cost, count, out)
+            return _offer(node, current, diagonal_cost, count, offers)
         if end_a != _NO_JUMP:
-            count = _offer(end_a, current, diagonal_cost + steps_a * costs[part_a], count, out)
+            count = _offer(end_a, current, diagonal_cost + steps_a * costs[part_a], count, offers)
         if end_b != _NO_JUMP:
-            count = _offer(end_b, current, diagonal_cost + steps_b * costs[part_b], count, out)
-        if not move_ok[e, node]:
+            count = _offer(end_b, current, diagonal_cost + steps_b * costs[part_b], count, offers)
+        if not _allows(moves, e, node):
             return count
         node += offsets[e]
         steps += 1
 
 
-_offer_jumps = numba.njit(inline="always")(_offer_jumps)
-
-
+@numba.njit(inline="always")
 def _arrival(current, back, ny):
     """The move by which ``current`` was entered on the way from jump point ``back``:
     the diagonal if they lie on one, else the straight move along the longer axis (the
@@ -123,62 +136,84 @@ def _arrival(current, back, ny):
         dj = 0
     elif abs(dj) > abs(di):
         di = 0
-    return _MOVE_ALONG[np.sign(di) + 1, np.sign(dj) + 1]
+    return MOVE_ALONG[np.sign(di) + 1, np.sign(dj) + 1]
 
 
-_arrival = numba.njit(inline="always")(_arrival)
-
-
-def jump_successors(
-    current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
-):
+def jump_successors(current, graph, query, state, offers):
     """JPS successors of ``current``: the jump points its unpruned moves lead to.
 
     The moves tried depend on the move d by which ``current`` was entered: after a
     diagonal, d and its two straight parts; after a straight move, d, plus each side
     move (and the diagonal between it and d) whose side cell the cell behind ``current``
-    cannot step to. The start and the irregular cells (``marks``) try all eight moves.
+    cannot step to. The start and the irregular cells (``graph.marks``) try all eight
+    moves.
     """
-    out = (out_node, out_via, out_cost)
+    moves, irregular, ready, offsets, ny = (
+        graph.moves, graph.marks, graph.ready, graph.offsets, graph.ny
+    )  # fmt: skip
+    goal = query.goal
     count = 0
-    back = parent[current]
-    if back == current or marks[current]:
+    back = state.parent[current]
+    if back == current or irregular[current]:
         for e in range(8):
-            count = _offer_jumps(
-                current, e, 7 - e, count, goal, move_ok, marks, offsets, costs, out
-            )
+            count = _offer_jumps(current, e, 7 - e, count, goal, graph, offers)
+            if count < 0:
+                return count
         return count
     d = _arrival(current, back, ny)
     if d >= 4:
         tries = (d, _PARTS[d - 4, 0], _PARTS[d - 4, 1], -1, -1)
     else:
         behind = current - offsets[d]
+        if not ready[behind]:
+            return -(behind + 1)
         forced = np.full(4, -1)
         for k in range(2):
             side = _ACROSS[d, k]
-            if move_ok[side, current] and not move_ok[side, behind]:
+            if _allows(moves, side, current) and not _allows(moves, side, behind):
                 forced[2 * k] = side
                 forced[2 * k + 1] = _DIAGONAL[d, side]
         tries = (d, forced[0], forced[1], forced[2], forced[3])
     for k in range(5):
-        count = _offer_jumps(
-            current, tries[k], 4 - k, count, goal, move_ok, marks, offsets, costs, out
-        )
+        count = _offer_jumps(current, tries[k], 4 - k, count, goal, graph, offers)
+        if count < 0:
+            return count
     return count
 
 
-def irregular_cells(accepted: np.ndarray, move_ok: np.ndarray) -> np.ndarray:
-    """(nx, ny) bool: cells within ``_RULE_REACH`` moves of a move whose presence differs
-    from the plain grid's (every move between accepted cells, no corner cutting), e.g. a
-    move between two valid cell centres whose motion is invalid."""
-    from scipy import ndimage  # here, not at import: it adds 0.1 s to every process
+@numba.njit(cache=True)
+def irregular_cells(graph, accepted, nx, rectangle):
+    """Mark in ``graph.marks`` the cells of ``rectangle`` within ``_RULE_REACH`` moves of
+    a move whose presence differs from the plain grid's (every move between accepted
+    cells, no corner cutting), e.g. a move between two valid cell centres whose motion
+    is invalid."""
+    moves, ny = graph.moves, graph.ny
+    i0, i1, j0, j1 = rectangle
+    a0, a1 = max(0, i0 - _RULE_REACH), min(nx, i1 + _RULE_REACH)
+    b0, b1 = max(0, j0 - _RULE_REACH), min(ny, j1 + _RULE_REACH)
+    odd = np.zeros((a1 - a0, b1 - b0), dtype=np.bool_)
+    for a in range(a0, a1):
+        for b in range(b0, b1):
+            n = a * ny + b
+            if not accepted[n]:
+                continue
+            for d in range(8):
+                plain = cells_allow(accepted, nx, ny, a, b, d, DIRECTIONS, NO_CORNER_CUTTING)
+                if plain != ((moves[n] >> d) & 1 == 1):
+                    odd[a - a0, b - b0] = True
+    for i in range(i0, i1):
+        for j in range(j0, j1):
+            near = False
+            for a in range(max(a0, i - _RULE_REACH), min(a1, i + _RULE_REACH + 1)):
+                for b in range(max(b0, j - _RULE_REACH), min(b1, j + _RULE_REACH + 1)):
+                    near |= odd[a - a0, b - b0]
+            graph.marks[i * ny + j] = near
 
-    plain = forbid_corner_cutting(moves_between(accepted, np.ones_like(move_ok)), accepted)
-    odd = (plain != move_ok).any(axis=0)
-    reach = np.ones((2 * _RULE_REACH + 1,) * 2, dtype=bool)
-    return ndimage.binary_dilation(odd, structure=reach)
+
+_IRREGULAR = MarksRule(irregular_cells, reach=_RULE_REACH)
 
 
+@numba.njit(cache=True)
 def cells_between(jump_points, ny):
     """The nodes of the single moves between consecutive jump points, diagonal moves
     first, then straight ones; both ends included."""
@@ -199,9 +234,6 @@ def cells_between(jump_points, ny):
             cells[count] = a + i * ny + j
             count += 1
     return cells
-
-
-cells_between = numba.njit(cache=True)(cells_between)
 
 
 class JumpPointSearch(ModifiedAStar):
@@ -242,14 +274,10 @@ class JumpPointSearch(ModifiedAStar):
     """
 
     expansion_rule = search.expansion_rule(jump_successors)
-    _irregular: tuple[SearchGraph, np.ndarray] | None = None
 
-    def query_marks(self, graph: SearchGraph, start: int, goal: int) -> np.ndarray:
-        """The irregular cells of the graph, flattened (the same for every query)."""
-        if self._irregular is None or self._irregular[0] is not graph:
-            move_ok = graph.move_ok.reshape(8, *graph.spec.shape)
-            self._irregular = (graph, irregular_cells(graph.accepted, move_ok).reshape(-1))
-        return self._irregular[1]
+    def graph_rule(self) -> GraphRule:
+        """ModifiedAStar's moves, with the irregular cells marked."""
+        return GraphRule(NO_CORNER_CUTTING, self.robot_radius / self.resolution, _IRREGULAR)
 
     def solution_nodes(
         self, graph: SearchGraph, state: search.SearchState, goal: int

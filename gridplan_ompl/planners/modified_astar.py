@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import numpy as np
 from ompl import base as ob
 
 from ..checks import non_negative_number
-from ..grid import GridValidity
-from ..grid.moves import footprint_accepted, forbid_corner_cutting, moves_between
+from ..grid.moves import NO_CORNER_CUTTING
 from . import search
 from .base import GridPlanner
+from .graph import GraphRule
 
 
 class ModifiedAStar(GridPlanner):
@@ -47,10 +46,6 @@ class ModifiedAStar(GridPlanner):
         super().__init__(si, resolution=resolution, heuristic=heuristic)
         self.robot_radius = non_negative_number(robot_radius, "robot_radius (m)")
 
-    def allowed_moves(self, validity: GridValidity) -> tuple[np.ndarray, np.ndarray]:
+    def graph_rule(self) -> GraphRule:
         """Valid moves between cells whose robot footprint is valid, no corner cutting."""
-        accepted = footprint_accepted(
-            validity.cell_valid, self.robot_radius / validity.spec.resolution
-        )
-        moves = moves_between(accepted, validity.move_valid)
-        return accepted, forbid_corner_cutting(moves, accepted)
+        return GraphRule(NO_CORNER_CUTTING, self.robot_radius / self.resolution)

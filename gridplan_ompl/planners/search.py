@@ -10,11 +10,23 @@ as a numba ``cfunc`` of signature ``EXPANSION_RULE``, and the loop calls it thro
 function pointer once per expansion, which keeps one compiled and cached loop for all
 rules (the call costs about 20 ns, a sixth of an A* expansion: hence the built-in rule).
 
+What the loop reads comes in three records: the planner's ``Graph`` (allowed moves as
+one bit per direction, the planner's marks, which nodes are ready), the ``Query`` (start,
+goal, heuristic) and the ``SearchArrays`` of one search.
+
+The graph may be built as the search goes (a validity checker without batch queries
+is asked only about the cells the search reaches): a node whose moves and marks are not
+known yet is not *ready*. The loop looks at the best open node before it takes it; when
+that node, or a node the rule must read, is not ready, the call returns ``NEEDS`` with
+the node in ``counters[NEEDED]``, having changed nothing, and the caller makes it ready
+and calls again. Rules therefore read only ready nodes and may be run again on the same
+node.
+
 The search is resumable: each call expands at most ``budget`` nodes and keeps everything
-in ``SearchState``'s arrays, so the Python side can poll OMPL's termination condition
-between calls. The arrays are reused from one search to the next: after
-``SearchState.reset``, the kernel's first call restores only the entries the last search
-wrote (those of the nodes it generated, which it lists), not the whole grid.
+in the arrays, so the Python side can poll OMPL's termination condition between calls.
+The arrays are reused from one search to the next: after ``SearchState.reset``, the
+kernel's first call restores only the entries the last search wrote (those of the nodes
+it generated, which it lists), not the whole grid.
 
 The heap helpers are module functions inlined into the loop (``inline="always"``), not
 closures: numba 0.68's closure inlining drops stores into arrays unpacked from a tuple
@@ -26,7 +38,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from functools import cached_property
-from typing import Any
+from typing import Any, NamedTuple
 
 import numba
 import numpy as np
@@ -41,19 +53,21 @@ HALF_MANHATTAN = 2
 RUNNING = 0
 FOUND = 1
 EXHAUSTED = 2
+NEEDS = 3
 
-# Slots of SearchState.counters.
+# Slots of SearchArrays.counters.
 HEAP_SIZE = 0
 GENERATIONS = 1  # pushes and decrease-keys so far: the tie-break's "most recent"
 EXPANDED = 2
-GENERATED = 3  # distinct nodes pushed so far, listed in SearchState.generated_nodes
+GENERATED = 3  # distinct nodes pushed so far, listed in SearchArrays.generated_nodes
+NEEDED = 4  # the node a NEEDS outcome asks for
 
 # Most offers one expansion may make: two per direction.
 MAX_OFFERS = 16
 
 _F_TIE = 1e-9  # f values closer than this are equal: they are sums of 1, sqrt(2) and so on
 
-# Columns of SearchState.heap_key.
+# Columns of SearchArrays.heap_key.
 _F, _H, _SEQ = 0, 1, 2
 
 # The loop indexes its arrays through _u (as unsigned): numba wraps negative signed indices
@@ -61,28 +75,77 @@ _F, _H, _SEQ = 0, 1, 2
 # are never negative.
 _u = np.uint64
 
-# rule(current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost)
-# writes up to MAX_OFFERS offers and returns how many: node ``out_node[k]`` reached from
-# ``out_via[k]`` (an expanded node, usually ``current``) at cost ``out_cost[k]`` in cells.
-# Nodes are ``i * ny + j``. ``marks`` is the planner's own per-node array (JumpAStar's key
-# cells), ``move_ok[d, n]`` says the single move ``d`` (node offset ``offsets[d]``, cost
-# ``costs[d]``) from ``n`` is allowed. ``g`` and ``parent`` are the search's own arrays,
-# to read (any-angle rules look at the parent) or, for the node being expanded, to correct.
+
+class Graph(NamedTuple):
+    """What the loop and the expansion rules read of a planner's graph, per node."""
+
+    moves: np.ndarray  # uint8: bit d set where move d (grid.directions) is allowed
+    marks: np.ndarray  # uint8: the planner's own marks (JumpAStar's frontier, ...)
+    ready: np.ndarray  # bool: moves and marks of the node are final
+    offsets: np.ndarray  # int64 (8,): node offset of each move
+    costs: np.ndarray  # float64 (8,): length of each move in cells
+    ny: int
+
+
+class Query(NamedTuple):
+    start: int
+    goal: int
+    heuristic: int  # OCTILE, EUCLIDEAN or HALF_MANHATTAN, in cells to the goal
+
+
+class SearchArrays(NamedTuple):
+    """The arrays of one search: ``heap_key[slot]`` is (f, h, -generation number) of the
+    node in heap ``slot``; ``counters`` is indexed by HEAP_SIZE ... NEEDED."""
+
+    g: np.ndarray
+    parent: np.ndarray
+    closed: np.ndarray
+    position: np.ndarray  # heap slot of each node, or -1
+    heap_node: np.ndarray
+    heap_key: np.ndarray
+    generated_nodes: np.ndarray
+    expanded_order: np.ndarray
+    counters: np.ndarray
+
+
+class Offers(NamedTuple):
+    """Where a rule writes its offers: node ``node[k]`` reached from ``via[k]`` (an
+    expanded node, usually the current one) at cost ``cost[k]`` in cells."""
+
+    node: np.ndarray
+    via: np.ndarray
+    cost: np.ndarray
+
+
+def _record_type(record: tuple) -> Any:
+    return numba.typeof(record)
+
+
+_SAMPLE_GRAPH = Graph(
+    np.zeros(1, np.uint8), np.zeros(1, np.uint8), np.zeros(1, np.bool_),
+    np.zeros(8, np.int64), np.zeros(8), 1,
+)  # fmt: skip
+_SAMPLE_SEARCH = SearchArrays(
+    np.zeros(1), np.zeros(1, np.int64), np.zeros(1, np.bool_), np.zeros(1, np.int32),
+    np.zeros(1, np.int32), np.zeros((1, 3)), np.zeros(1, np.int32), np.zeros(1, np.int32),
+    np.zeros(5, np.int64),
+)  # fmt: skip
+_SAMPLE_OFFERS = Offers(np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1))
+
+# rule(current, graph, query, state, offers) writes up to MAX_OFFERS offers into
+# ``offers`` and returns how many, or -(m + 1) when it must read node m, which is not
+# ready. ``state`` is the SearchArrays: ``state.g`` and ``state.parent`` may be read
+# (any-angle rules look at the parent) or, for the node being expanded, corrected;
+# ``state.closed`` says which nodes were expanded (``current`` is not closed yet while
+# the rule runs). A rule that returns -(m + 1) runs again on the same node once m is
+# ready, so what it corrected before must stay correct.
 EXPANSION_RULE = types.int64(
     types.int64,
-    types.int64,
-    types.int64,
-    types.float64[::1],
-    types.int64[::1],
-    types.boolean[:, ::1],
-    types.boolean[::1],
-    types.int64[::1],
-    types.float64[::1],
-    types.int64[::1],
-    types.int64[::1],
-    types.float64[::1],
+    _record_type(_SAMPLE_GRAPH),
+    _record_type(Query(0, 0, 0)),
+    _record_type(_SAMPLE_SEARCH),
+    _record_type(_SAMPLE_OFFERS),
 )
-
 
 # The expansion rule built into the loop: every allowed single move from the expanded
 # node, at its cost (A*'s successors).
@@ -110,7 +173,7 @@ class ExpansionRule(types.WrapperAddressProtocol):
         return EXPANSION_RULE
 
     def __call__(self, *arguments: Any) -> int:
-        # Only under NUMBA_DISABLE_JIT (the mutation run), where the search runs as Python.
+        # Only under NUMBA_DISABLE_JIT, where the search runs as Python.
         return self.function(*arguments)
 
 
@@ -120,32 +183,38 @@ def expansion_rule(function: Callable) -> ExpansionRule:
 
 
 class SearchState:
-    """Arrays of one search, kept between calls of the kernel and reused by later searches.
-
-    ``heap_key[slot]`` is (f, h, -generation number) of the node in heap ``slot``;
-    ``counters`` is indexed by HEAP_SIZE, GENERATIONS, EXPANDED and GENERATED. The heap
-    arrays and the node lists are allocated untouched (zero pages), so only the part a
-    search uses takes memory.
-    """
+    """The arrays of one search (``arrays``), kept between calls of the kernel and reused
+    by later searches. The heap arrays and the node lists are allocated untouched (zero
+    pages), so only the part a search uses takes memory."""
 
     def __init__(self, node_count: int) -> None:
-        self.g = np.full(node_count, np.inf)
-        self.parent = np.full(node_count, -1, dtype=np.int64)
-        self.closed = np.zeros(node_count, dtype=np.bool_)
-        self.position = np.full(node_count, -1, dtype=np.int32)  # heap slot, or -1
-        self.heap_node = np.zeros(node_count, dtype=np.int32)
-        self.heap_key = np.zeros((node_count, 3))
-        self.generated_nodes = np.zeros(node_count, dtype=np.int32)
-        self.expanded_order = np.zeros(node_count, dtype=np.int32)
-        self.counters = np.zeros(4, dtype=np.int64)
+        self.arrays = SearchArrays(
+            g=np.full(node_count, np.inf),
+            parent=np.full(node_count, -1, dtype=np.int64),
+            closed=np.zeros(node_count, dtype=np.bool_),
+            position=np.full(node_count, -1, dtype=np.int32),
+            heap_node=np.zeros(node_count, dtype=np.int32),
+            heap_key=np.zeros((node_count, 3)),
+            generated_nodes=np.zeros(node_count, dtype=np.int32),
+            expanded_order=np.zeros(node_count, dtype=np.int32),
+            counters=np.zeros(5, dtype=np.int64),
+        )
 
     @property
-    def arrays(self) -> tuple:
-        return (
-            self.g, self.parent, self.closed, self.position,
-            self.heap_node, self.heap_key, self.generated_nodes, self.expanded_order,
-            self.counters,
-        )  # fmt: skip
+    def g(self) -> np.ndarray:
+        return self.arrays.g
+
+    @property
+    def parent(self) -> np.ndarray:
+        return self.arrays.parent
+
+    @property
+    def closed(self) -> np.ndarray:
+        return self.arrays.closed
+
+    @property
+    def counters(self) -> np.ndarray:
+        return self.arrays.counters
 
     @property
     def expanded(self) -> int:
@@ -156,9 +225,14 @@ class SearchState:
         # Before its first kernel call, a reset search still lists the last one's nodes.
         return int(self.counters[GENERATED]) if self.counters[GENERATIONS] else 0
 
+    @property
+    def needed(self) -> int:
+        """The node the last NEEDS outcome asked for."""
+        return int(self.counters[NEEDED])
+
     def expanded_nodes(self) -> np.ndarray:
         """The nodes the search expanded, in the order it expanded them (a copy)."""
-        return self.expanded_order[: self.expanded].astype(np.int64)
+        return self.arrays.expanded_order[: self.expanded].astype(np.int64)
 
     def reset(self) -> None:
         """Make the arrays those of a search that has not started: the kernel's next call
@@ -166,6 +240,7 @@ class SearchState:
         self.counters[HEAP_SIZE] = self.counters[GENERATIONS] = self.counters[EXPANDED] = 0
 
 
+@numba.njit(inline="always")
 def _heuristic(node, ny, goal_i, goal_j, kind):
     di = abs(node // ny - goal_i)
     dj = abs(node % ny - goal_j)
@@ -176,9 +251,7 @@ def _heuristic(node, ny, goal_i, goal_j, kind):
     return (di + dj) / 2.0
 
 
-_heuristic = numba.njit(inline="always")(_heuristic)
-
-
+@numba.njit(inline="always")
 def _before(f, h, seq, key, slot):
     """Does key (f, h, seq) come before the key in heap ``slot``? f values within _F_TIE
     are equal (they are finite). Bitwise, not short-circuit: no branch to mispredict."""
@@ -188,18 +261,14 @@ def _before(f, h, seq, key, slot):
     return (difference < -_F_TIE) | ((difference <= _F_TIE) & later)
 
 
-_before = numba.njit(inline="always")(_before)
-
-
+@numba.njit(inline="always")
 def _put(heap_node, position, key, slot, node, f, h, seq):
     heap_node[_u(slot)] = node
     position[_u(node)] = slot
     key[_u(slot), _F], key[_u(slot), _H], key[_u(slot), _SEQ] = f, h, seq
 
 
-_put = numba.njit(inline="always")(_put)
-
-
+@numba.njit(inline="always")
 def _move(heap_node, position, key, slot, source):
     """Copy the node in heap slot ``source`` into ``slot``."""
     _put(
@@ -208,9 +277,7 @@ def _move(heap_node, position, key, slot, source):
     )  # fmt: skip
 
 
-_move = numba.njit(inline="always")(_move)
-
-
+@numba.njit(inline="always")
 def _sift_up(heap_node, position, key, slot, node, f, h, seq):
     """Put ``node`` with key (f, h, seq) at ``slot`` or above it (hole sifting: one write
     per level)."""
@@ -223,9 +290,7 @@ def _sift_up(heap_node, position, key, slot, node, f, h, seq):
     _put(heap_node, position, key, slot, node, f, h, seq)
 
 
-_sift_up = numba.njit(inline="always")(_sift_up)
-
-
+@numba.njit(inline="always")
 def _sift_down(heap_node, position, key, size):
     """Put the node in heap slot ``size`` (just past the heap's end) at the root or below."""
     node = heap_node[_u(size)]
@@ -247,22 +312,26 @@ def _sift_down(heap_node, position, key, size):
     _put(heap_node, position, key, slot, node, f, h, seq)
 
 
-_sift_down = numba.njit(inline="always")(_sift_down)
-
-
-def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, budget, state):
+@numba.njit(cache=True)
+def search_kernel(rule, graph, query, search, budget):
     """Expand up to ``budget`` nodes with expansion rule ``rule`` (SINGLE_STEPS or a
-    compiled rule); return RUNNING, FOUND or EXHAUSTED.
+    compiled rule); return RUNNING, FOUND, EXHAUSTED or NEEDS.
 
-    ``kind`` is the heuristic (OCTILE, EUCLIDEAN or HALF_MANHATTAN, in cells to the goal);
-    ``state`` is ``SearchState.arrays``. The counters live in locals while the loop runs,
-    so that stores into the arrays do not make the compiler reload them.
+    The counters live in locals while the loop runs, so that stores into the arrays do
+    not make the compiler reload them.
     """
-    g, parent, closed, position, heap_node, key, generated_nodes, expanded_order, counters = state
+    g, parent, closed, position, heap_node, key, generated_nodes, expanded_order, counters = search
+    moves, ready, offsets, costs, ny = (
+        graph.moves, graph.ready, graph.offsets, graph.costs, graph.ny
+    )  # fmt: skip
+    start, goal, kind = query
     goal_i, goal_j = goal // ny, goal % ny
-    out_node = np.empty(MAX_OFFERS, dtype=np.int64)
-    out_via = np.empty(MAX_OFFERS, dtype=np.int64)
-    out_cost = np.empty(MAX_OFFERS)
+    offers = Offers(
+        np.empty(MAX_OFFERS, dtype=np.int64),
+        np.empty(MAX_OFFERS, dtype=np.int64),
+        np.empty(MAX_OFFERS),
+    )
+    out_node, out_via, out_cost = offers
     size, generations = counters[HEAP_SIZE], counters[GENERATIONS]
     expanded, generated = counters[EXPANDED], counters[GENERATED]
     if generations == 0:
@@ -284,6 +353,26 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
             outcome = EXHAUSTED
             break
         current = heap_node[0]
+        if not ready[_u(current)]:
+            counters[NEEDED] = current
+            outcome = NEEDS
+            break
+        count = 0
+        if current != goal:
+            if rule is None:
+                allowed = moves[_u(current)]
+                for d in range(8):
+                    if (allowed >> d) & 1:
+                        out_node[_u(count)] = current + offsets[d]
+                        out_via[_u(count)] = current
+                        out_cost[_u(count)] = costs[d]
+                        count += 1
+            else:
+                count = rule(current, graph, query, search, offers)
+                if count < 0:
+                    counters[NEEDED] = -count - 1
+                    outcome = NEEDS
+                    break
         size -= 1
         position[_u(current)] = -1
         if size > 0:
@@ -294,19 +383,6 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
         if current == goal:
             outcome = FOUND
             break
-        if rule is None:
-            count = 0
-            for d in range(8):
-                if move_ok[d, _u(current)]:
-                    out_node[_u(count)] = current + offsets[d]
-                    out_via[_u(count)] = current
-                    out_cost[_u(count)] = costs[d]
-                    count += 1
-        else:
-            count = rule(
-                current, goal, ny, g, parent, move_ok, marks, offsets, costs,
-                out_node, out_via, out_cost,
-            )  # fmt: skip
         for k in range(count):
             node, via = out_node[k], out_via[k]
             candidate = g[_u(via)] + out_cost[k]
@@ -330,9 +406,28 @@ def search_kernel(rule, move_ok, marks, offsets, costs, start, goal, ny, kind, b
     return outcome
 
 
-search_kernel = numba.njit(cache=True)(search_kernel)
+_ENTRY_POINTS: dict[bool, Callable[..., int]] = {}
 
 
+def run_search(
+    rule: ExpansionRule | None, graph: Graph, query: Query, search: SearchArrays, budget: int
+) -> int:
+    """``search_kernel(rule, graph, query, search, budget)``, through the compiled code's
+    entry point once there is one: numba's dispatch on the argument types costs some 5 us
+    a call, which a lazily built graph pays at every tile it makes ready."""
+    single_steps = rule is None
+    entry = _ENTRY_POINTS.get(single_steps)
+    if entry is not None:
+        return entry(rule, graph, query, search, budget)
+    outcome = search_kernel(rule, graph, query, search, budget)
+    for argument_types, compiled in search_kernel.overloads.items():
+        if (argument_types[0] == types.none) == single_steps:
+            # numba's CompileResult has its entry point, which its type stubs omit.
+            _ENTRY_POINTS[single_steps] = compiled.entry_point  # type: ignore[attr-defined]
+    return outcome
+
+
+@numba.njit(cache=True)
 def trace_path(parent, goal):
     """Nodes from the start (its own parent) to ``goal``, following ``parent``."""
     length = 1
@@ -346,6 +441,3 @@ def trace_path(parent, goal):
         nodes[k] = node
         node = parent[node]
     return nodes
-
-
-trace_path = numba.njit(cache=True)(trace_path)

@@ -1,31 +1,55 @@
-"""What grid planners on one validity checker share: validity grids and idle search arrays.
+"""What grid planners on one validity checker share: the validity grid, the graphs of
+their rules over it and idle search arrays.
 
-Every planner instance on the same checker, space bounds, motion-check resolution and grid
-resolution gets the same ``GridValidity`` (a Benchmark's first run of each planner stops
-paying for it) and borrows its search arrays from the same pool. The grids hang off the
-checker through a ``WeakKeyDictionary`` of plain numpy data, so they go when the checker
-goes and no OMPL object is kept alive by a module global. A checker that cannot be weakly
-referenced (a C++ one) gets no sharing: each planner keeps its own grids.
+Every planner instance on the same checker object, space bounds, motion-check
+resolution and grid resolution gets the same ``SharedGrid``: what one planner's search
+had the checker decide, the next planner reads (four planners on one checker ask it no
+more than one does), and a Benchmark's later runs pay for nothing.
+
+A checker written in Python (ours, or a user's ``StateValidityChecker`` subclass) keeps
+its grids for as long as it lives (a ``WeakKeyDictionary`` of plain data), so planners
+made one after another on it share them too. A checker that cannot be weakly referenced
+(OMPL's own, or the wrapper OMPL makes of a plain Python function) is found by its
+``id``: its grid holds it, which keeps that id from being reused while the grid lives,
+and the planners hold the grid, so the grid and the checker go with the last planner on
+them. No module global holds an OMPL object, so a script ends without nanobind's leak
+warnings.
+
+The checker must not change its answers under a planner (OMPL assumes the same):
+``clear()`` forgets a planner's search, not what the checker answered.
 """
 
 from __future__ import annotations
 
+import math
 import weakref
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numpy as np
 from ompl import base as ob
 
-from ..grid import GridSpec, GridValidity, compute_grid_validity
+from ..grid import GridSpec, ValidityGrid
+from .graph import GraphRule, SearchGraph, tile_side
 from .search import SearchState
 
 
 @dataclass(eq=False)
 class SharedGrid:
-    """One validity grid and the search arrays that planners on it are not using."""
+    """The validity grid of one checker at one resolution, the graphs of the planners'
+    rules over it, and the search arrays that planners on it are not using. ``checker``
+    is held only for a checker found by its id."""
 
-    validity: GridValidity
+    validity: ValidityGrid
+    tile: int  # side of the tiles its graphs are made ready in, where decided lazily
+    checker: object | None = None
+    graphs: dict[GraphRule, SearchGraph] = field(default_factory=dict)
     idle_searches: list[SearchState] = field(default_factory=list)
+
+    def graph(self, rule: GraphRule) -> SearchGraph:
+        """The graph of ``rule`` over this grid, made on first use."""
+        if rule not in self.graphs:
+            self.graphs[rule] = SearchGraph(self.validity, rule, self.tile)
+        return self.graphs[rule]
 
     def borrow_search(self) -> SearchState:
         """Search arrays for this grid, reset; give them back with ``return_search``."""
@@ -42,33 +66,14 @@ class SharedGrid:
             self.idle_searches.append(state)
 
 
-class OwnGrids:
-    """A planner's own grids, for a checker that cannot be shared (new checker, new grids)."""
-
-    def __init__(self) -> None:
-        self._checker: object | None = None
-        self._grids: dict[tuple, SharedGrid] = {}
-
-    def of(self, checker: object) -> dict[tuple, SharedGrid]:
-        if self._checker is not checker:
-            self._checker, self._grids = checker, {}
-        return self._grids
-
-
 _BY_CHECKER: weakref.WeakKeyDictionary[object, dict[tuple, SharedGrid]] = (
     weakref.WeakKeyDictionary()
 )
+_BY_ID: weakref.WeakValueDictionary[tuple, SharedGrid] = weakref.WeakValueDictionary()
 
 
-def shared_grid(
-    si: ob.SpaceInformation,
-    resolution: float,
-    should_stop: Callable[[], bool],
-    own: OwnGrids,
-) -> SharedGrid | None:
-    """The shared grid of ``si``'s checker at ``resolution``, computed if new (None if
-    ``should_stop()`` became true first). ``own`` is the calling planner's store, used
-    when the checker cannot be shared."""
+def shared_grid(si: ob.SpaceInformation, resolution: float) -> SharedGrid:
+    """The grid of ``si``'s current checker at ``resolution``, made on first use."""
     checker = si.getStateValidityChecker()
     space = si.getStateSpace()
     bounds = space.getBounds()
@@ -77,15 +82,30 @@ def shared_grid(
         tuple(bounds.high),
         resolution,
         space.getLongestValidSegmentLength(),
+        space.getValidSegmentCountFactor(),
     )
     try:
         grids = _BY_CHECKER.setdefault(checker, {})
-    except TypeError:
-        grids = own.of(checker)
-    grid = grids.get(key)
-    if grid is None:
-        validity = compute_grid_validity(si, GridSpec.from_space(space, resolution), should_stop)
-        if validity is None:
-            return None
-        grid = grids[key] = SharedGrid(validity)
-    return grid
+    except TypeError:  # not weakly referenceable
+        grid = _BY_ID.get((id(checker), *key))
+        if grid is None:
+            grid = _BY_ID[(id(checker), *key)] = _new_grid(si, resolution, checker)
+        return grid
+    if key not in grids:
+        grids[key] = _new_grid(si, resolution, None)
+    return grids[key]
+
+
+def _new_grid(si: ob.SpaceInformation, resolution: float, checker: object | None) -> SharedGrid:
+    spec = GridSpec.from_space(si.getStateSpace(), resolution)
+    return SharedGrid(ValidityGrid.undecided(spec), tile_side(states_per_cell(si, spec)), checker)
+
+
+def states_per_cell(si: ob.SpaceInformation, spec: GridSpec) -> float:
+    """Checker calls a cell's state and its four forward moves take, one state at a time:
+    the cell centre and each move's interior states (OMPL's segments less one)."""
+    space = si.getStateSpace()
+    step = space.getLongestValidSegmentLength()
+    lengths = spec.resolution * np.array([1.0, 1.0, math.sqrt(2.0), math.sqrt(2.0)])
+    segments = space.getValidSegmentCountFactor() * np.ceil(lengths / step)
+    return float(1 + (segments - 1).sum())

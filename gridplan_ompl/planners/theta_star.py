@@ -10,15 +10,17 @@ from ompl import base as ob
 from ompl import util as ou
 
 from ..batch_validity import motions_valid
-from ..grid.directions import MOVE_COSTS, node_offsets
+from ..grid.directions import MOVE_ALONG
 from . import search
-from .base import SearchGraph
+from .graph import NotReady, SearchGraph
 from .modified_astar import ModifiedAStar
 
-# The move along (sign di + 1, sign dj + 1), moves indexed as in grid.directions.
-_MOVE_ALONG = np.array([[6, 2, 5], [3, -1, 1], [7, 0, 4]], dtype=np.int64)
+# What line_of_sight returns for a segment over a node that is not ready: -(m + 1) for
+# node m, below these two.
+_BLOCKED, _SEEN = 0, 1
 
 
+@numba.njit(inline="always")
 def _next_crossing(ki, kj, ni, nj):
     """Which cell border the line from a cell centre to another ``ni`` cells away along i
     and ``nj`` along j crosses next, having crossed ``ki`` and ``kj``: 0 one along i,
@@ -36,43 +38,40 @@ def _next_crossing(ki, kj, ni, nj):
     return 2
 
 
-# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
-_next_crossing = numba.njit(inline="always")(_next_crossing)
-
-
+@numba.njit(inline="always")
 def _crossing_moves(a, b, ny):
     """(steps along i, along j, move along i, move along j, diagonal move) of the line
     from cell a to cell b."""
     di, dj = b // ny - a // ny, b % ny - a % ny
     si, sj = np.sign(di) + 1, np.sign(dj) + 1
-    return abs(di), abs(dj), _MOVE_ALONG[si, 1], _MOVE_ALONG[1, sj], _MOVE_ALONG[si, sj]
+    return abs(di), abs(dj), MOVE_ALONG[si, 1], MOVE_ALONG[1, sj], MOVE_ALONG[si, sj]
 
 
-_crossing_moves = numba.njit(inline="always")(_crossing_moves)
-
-
-def line_of_sight(a, b, ny, move_ok, offsets):
+@numba.njit(inline="always")
+def line_of_sight(a, b, graph):
     """Whether the segment between the centres of cells a and b stays on a chain of
-    allowed moves: walking the cells the segment passes through in order, each step to
-    the next cell (across an edge, or diagonally where the segment goes through a
-    corner) must be an allowed move."""
-    ni, nj, move_i, move_j, move_ij = _crossing_moves(a, b, ny)
+    allowed moves (_SEEN or _BLOCKED), or -(m + 1) where it must read node m, which is
+    not ready: walking the cells the segment passes through in order, each step to the
+    next cell (across an edge, or diagonally where the segment goes through a corner)
+    must be an allowed move."""
+    moves, ready, offsets = graph.moves, graph.ready, graph.offsets
+    ni, nj, move_i, move_j, move_ij = _crossing_moves(a, b, graph.ny)
     ki = kj = 0
     node = a
     while ki < ni or kj < nj:
+        if not ready[node]:
+            return -(node + 1)
         crossing = _next_crossing(ki, kj, ni, nj)
         move = move_i if crossing == 0 else move_j if crossing == 1 else move_ij
-        if not move_ok[move, node]:
-            return False
+        if not (moves[node] >> move) & 1:
+            return _BLOCKED
         node += offsets[move]
         ki += crossing != 1
         kj += crossing != 0
-    return True
+    return _SEEN
 
 
-line_of_sight = numba.njit(inline="always")(line_of_sight)
-
-
+@numba.njit(cache=True)
 def sight_line_cells(a, b, ny, offsets):
     """The cells ``line_of_sight`` walks from a to b, both included."""
     ni, nj, move_i, move_j, move_ij = _crossing_moves(a, b, ny)
@@ -90,80 +89,83 @@ def sight_line_cells(a, b, ny, offsets):
     return cells[:count]
 
 
-sight_line_cells = numba.njit(cache=True)(sight_line_cells)
-
-
+@numba.njit(inline="always")
 def _distance(a, b, ny):
     di, dj = b // ny - a // ny, b % ny - a % ny
     return math.sqrt(di * di + dj * dj)
 
 
-_distance = numba.njit(inline="always")(_distance)
-
-
-def set_vertex(node, ny, g, parent, move_ok, expanded, offsets, costs):
+@numba.njit(cache=True)
+def set_vertex(node, graph, state):
     """Lazy Theta*'s check of an expanded node: if it cannot see its parent, its parent
-    becomes the expanded neighbour it is reached from most cheaply by one move."""
+    becomes the expanded neighbour it is reached from most cheaply by one move. Returns
+    0, or -(m + 1) where the check must read node m, which is not ready (nothing is
+    changed then)."""
+    g, parent, expanded = state.g, state.parent, state.closed
+    moves, offsets, costs = graph.moves, graph.offsets, graph.costs
     back = parent[node]
-    if back == node or line_of_sight(back, node, ny, move_ok, offsets):
-        return
+    if back == node:
+        return 0
+    sight = line_of_sight(back, node, graph)
+    if sight < 0:
+        return sight
+    if sight == _SEEN:
+        return 0
     best, best_cost = -1, np.inf
     for d in range(8):
-        if move_ok[d, node]:
+        if (moves[node] >> d) & 1:
             neighbour = node + offsets[d]
             if expanded[neighbour] and g[neighbour] + costs[d] < best_cost:
                 best, best_cost = neighbour, g[neighbour] + costs[d]
     # Some expanded neighbour offered this node, so there is one.
     parent[node] = best
     g[node] = best_cost
+    return 0
 
 
-set_vertex = numba.njit(cache=True)(set_vertex)
-
-
-def lazy_theta_successors(
-    current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
-):
+def lazy_theta_successors(current, graph, query, state, offers):
     """Lazy Theta* (Nash, Koenig and Tovey 2010): check that ``current`` sees its parent
     (else re-parent it, ``set_vertex``), then offer each neighbour not yet expanded
-    through ``current``'s parent, assuming the line of sight. ``marks`` records the
-    expanded nodes."""
-    marks[current] = True
-    set_vertex(current, ny, g, parent, move_ok, marks, offsets, costs)
-    via = parent[current]
+    through ``current``'s parent, assuming the line of sight."""
+    checked = set_vertex(current, graph, state)
+    if checked < 0:
+        return checked
+    via = state.parent[current]
     count = 0
     for d in range(8):
-        if move_ok[d, current]:
-            neighbour = current + offsets[d]
-            if not marks[neighbour]:
-                out_node[count] = neighbour
-                out_via[count] = via
-                out_cost[count] = _distance(via, neighbour, ny)
+        if (graph.moves[current] >> d) & 1:
+            neighbour = current + graph.offsets[d]
+            if not state.closed[neighbour]:
+                offers.node[count] = neighbour
+                offers.via[count] = via
+                offers.cost[count] = _distance(via, neighbour, graph.ny)
                 count += 1
     return count
 
 
-def theta_successors(
-    current, goal, ny, g, parent, move_ok, marks, offsets, costs, out_node, out_via, out_cost
-):
+def theta_successors(current, graph, query, state, offers):
     """Theta* (Nash, Daniel, Koenig and Felner 2007): offer each neighbour not yet
     expanded through ``current``'s parent where it sees the neighbour, else through
-    ``current``. ``marks`` records the expanded nodes."""
-    marks[current] = True
-    back = parent[current]
+    ``current``."""
+    back = state.parent[current]
     count = 0
     for d in range(8):
-        if move_ok[d, current]:
-            neighbour = current + offsets[d]
-            if marks[neighbour]:
+        if (graph.moves[current] >> d) & 1:
+            neighbour = current + graph.offsets[d]
+            if state.closed[neighbour]:
                 continue
-            out_node[count] = neighbour
-            if back != current and line_of_sight(back, neighbour, ny, move_ok, offsets):
-                out_via[count] = back
-                out_cost[count] = _distance(back, neighbour, ny)
+            sight = _BLOCKED
+            if back != current:
+                sight = line_of_sight(back, neighbour, graph)
+                if sight < 0:
+                    return sight
+            offers.node[count] = neighbour
+            if sight == _SEEN:
+                offers.via[count] = back
+                offers.cost[count] = _distance(back, neighbour, graph.ny)
             else:
-                out_via[count] = current
-                out_cost[count] = costs[d]
+                offers.via[count] = current
+                offers.cost[count] = graph.costs[d]
             count += 1
     return count
 
@@ -226,10 +228,6 @@ class ThetaStar(ModifiedAStar):
         super().clear()
         self.repaired_segments = 0
 
-    def query_marks(self, graph: SearchGraph, start: int, goal: int) -> np.ndarray:
-        """A fresh record of expanded nodes, which the rule fills."""
-        return np.zeros(graph.spec.cell_count, dtype=np.bool_)
-
     def solution_nodes(
         self, graph: SearchGraph, state: search.SearchState, goal: int
     ) -> np.ndarray:
@@ -239,23 +237,22 @@ class ThetaStar(ModifiedAStar):
 
         The search stops when it takes the goal from the open list, before the rule
         runs on it: Lazy Theta* checks the goal's parent here."""
-        ny = graph.spec.shape[1]
-        offsets = node_offsets(ny)
         if self.lazy:
-            set_vertex(
-                goal, ny, state.g, state.parent, graph.move_ok, state.closed, offsets, MOVE_COSTS
-            )
+            checked = set_vertex(goal, graph.arrays, state.arrays)
+            if checked < 0:
+                raise NotReady(-checked - 1)
         nodes = search.trace_path(state.parent, goal)
         si = self.getSpaceInformation()
         centres = graph.spec.node_centres(nodes)
         valid = motions_valid(si, centres[:-1], centres[1:])
         self.repaired_segments = int((~valid).sum())
         pieces = [nodes[:1]]
+        ny = graph.spec.shape[1]
         for k in range(len(nodes) - 1):
             if valid[k]:
                 pieces.append(nodes[k + 1 : k + 2])
             else:
-                cells = sight_line_cells(nodes[k], nodes[k + 1], ny, offsets)
+                cells = sight_line_cells(nodes[k], nodes[k + 1], ny, graph.arrays.offsets)
                 pieces.append(_valid_pieces(si, graph, cells))
         if self.repaired_segments:
             ou.OMPL_DEBUG(
