@@ -7,22 +7,31 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..bag_writer import STORAGES, write_bag
 from ..benchmark.planners import PLANNER_FACTORIES
 from ..checks import Point, point
 from ..cluster import Cluster
 from ..errors import GridplanInputError
-from ..staging import staged_file
+from ..staging import staged_file, staged_folder
 from ..world import OccupancyWorld, World, load_scenarios, load_world, own_scenarios
+from ..world.ros_bag import require_rosbags
 
 if TYPE_CHECKING:
+    import numpy as np
     from matplotlib.figure import Figure
+
+    from ..robot import Robot
+    from ..simulation.run import ExecutedRun
+    from ..trajectory import Trajectory
 
 FIGURE_DPI = 120
 WORLD_HELP = (
     "world file: a triangle mesh (.stl, .obj, .ply, ...), a ROS map_server map (.yaml "
-    "beside its image) or a MovingAI map (.map; x = column, y = row from the top-left "
-    "cell, a point robot); default: the shipped ACE lab"
+    "beside its image), a MovingAI map (.map; x = column, y = row from the top-left "
+    "cell, a point robot) or a ROS bag (a rosbag2 folder, .mcap, .db3 or ROS 1 .bag: its "
+    "last OccupancyGrid on --map-topic); default: the shipped ACE lab"
 )
+BAG_FIX = "choose another --bag or pass --force"
 
 
 def add_world_options(parser: argparse.ArgumentParser, scenarios_help: str) -> None:
@@ -35,6 +44,77 @@ def add_world_options(parser: argparse.ArgumentParser, scenarios_help: str) -> N
         "(default: unknown cells and everything beyond the image are obstacles)",
     )
     parser.add_argument("--scenarios", type=Path, default=None, metavar="FILE", help=scenarios_help)
+
+
+def add_map_topic_option(parser: argparse.ArgumentParser) -> None:
+    """``--map-topic``: the OccupancyGrid topic of a ROS bag world."""
+    parser.add_argument(
+        "--map-topic",
+        default=None,
+        metavar="TOPIC",
+        help="the nav_msgs/OccupancyGrid topic of a ROS bag --world, its last message "
+        "(default: /map; a topic named .../costmap is read as a costmap: 100 lethal "
+        "blocked, 99 inscribed and below free)",
+    )
+
+
+def add_bag_options(parser: argparse.ArgumentParser) -> None:
+    """``--bag``, ``--bag-storage`` and ``--cmd-vel-stamped``: the run as a rosbag2 bag."""
+    parser.add_argument(
+        "--bag",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="also write a rosbag2 bag (a folder; it must not exist yet unless --force) "
+        "with /map, /plan and /cmd_vel (and from a physics run /odom and /tf), for "
+        "ros2 bag play, RViz and Foxglove; needs the ros extra",
+    )
+    parser.add_argument(
+        "--bag-storage",
+        choices=STORAGES,
+        default=STORAGES[0],
+        help="the bag's storage format (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--cmd-vel-stamped",
+        action="store_true",
+        help="write /cmd_vel as geometry_msgs/TwistStamped (default: Twist)",
+    )
+
+
+def check_bag_option(args: argparse.Namespace) -> None:
+    """Refuse ``--bag`` before any planning: rosbags missing, the folder there already
+    (without ``--force``) or inside ``--out``."""
+    if args.bag is None:
+        return
+    require_rosbags("--bag")
+    if args.bag.exists() and not args.force:
+        raise GridplanInputError(f"folder {args.bag} already exists; {BAG_FIX}")
+    if args.bag.resolve().is_relative_to(args.out.resolve()):
+        raise GridplanInputError(
+            f"--bag {args.bag} lies inside --out {args.out}; give the bag a folder of its own"
+        )
+
+
+def write_bag_option(
+    args: argparse.Namespace,
+    world: World,
+    robot: Robot,
+    resolution: float,
+    path: np.ndarray,
+    trajectory: Trajectory,
+    executed: ExecutedRun | None = None,
+) -> None:
+    """Write the ``--bag`` folder all or nothing (nothing without ``--bag``) and say so."""
+    if args.bag is None:
+        return
+    with staged_folder(args.bag, args.force, BAG_FIX) as staging:
+        counts = write_bag(
+            staging, args.bag.name, world, robot, resolution, path, trajectory, executed,
+            storage=args.bag_storage, stamped=args.cmd_vel_stamped,
+        )  # fmt: skip
+    topics = ", ".join(f"{topic} {count}" for topic, count in counts.items())
+    print(f"bag         {args.bag} ({args.bag_storage}): {topics}")
 
 
 def add_planner_option(parser: argparse.ArgumentParser, default: str) -> None:
@@ -73,7 +153,7 @@ def cluster_option(args: argparse.Namespace) -> Cluster | None:
 
 def load_world_option(args: argparse.Namespace) -> World:
     """The world named by ``--world`` (the lab when absent)."""
-    return load_world(args.world, allow_unknown=args.allow_unknown)
+    return load_world(args.world, allow_unknown=args.allow_unknown, map_topic=args.map_topic)
 
 
 def scenario_file(args: argparse.Namespace, world: World) -> Path | None:

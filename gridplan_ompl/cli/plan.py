@@ -26,12 +26,16 @@ from ..world import (
 )
 from .options import (
     FIGURE_DPI,
+    add_bag_options,
+    add_map_topic_option,
     add_planner_option,
     add_query_options,
     add_world_options,
+    check_bag_option,
     describe_world,
     load_world_option,
     query_points,
+    write_bag_option,
 )
 
 if TYPE_CHECKING:
@@ -64,6 +68,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "MovingAI .scen (default: scenarios.yaml beside the world file, or X.map.scen "
         "beside X.map)",
     )
+    add_map_topic_option(plan)
     add_planner_option(plan, DEFAULT_PLANNER)
     plan.add_argument(
         "--resolution",
@@ -87,7 +92,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="folder to write path.csv, trajectory.csv and plan.png into; it must not exist "
         "yet unless --force (default: %(default)s)",
     )
-    plan.add_argument("--force", action="store_true", help="replace an existing --out folder")
+    plan.add_argument(
+        "--force", action="store_true", help="replace an existing --out folder (and --bag)"
+    )
+    add_bag_options(plan)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -96,6 +104,7 @@ def run(args: argparse.Namespace) -> int:
     ou.setLogLevel(ou.LOG_ERROR)
     if args.out.exists() and not args.force:  # before planning, not after it
         raise GridplanInputError(f"folder {args.out} already exists; {OUT_FIX}")
+    check_bag_option(args)
     world = load_world_option(args)
     start, goal = query_points(args, world)
     robot = load_robot()
@@ -126,6 +135,7 @@ def run(args: argparse.Namespace) -> int:
             world, robot, solver.planner, result, path_points(simplified), start, goal
         )
         figure.savefig(staging / "plan.png", dpi=FIGURE_DPI)
+        write_bag_option(args, world, robot, resolution, result.path, trajectory)
     print(f"wrote       {', '.join(str(args.out / name) for name in OUTPUTS)}")
     return 0
 

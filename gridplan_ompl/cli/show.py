@@ -15,6 +15,7 @@ from ..world import (
     load_scenarios,
 )
 from .options import (
+    add_map_topic_option,
     add_world_options,
     describe_world,
     load_world_option,
@@ -41,6 +42,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         ".scen (default: scenarios.yaml beside the world file, or X.map.scen beside X.map; "
         "none if there is neither)",
     )
+    add_map_topic_option(show)
     show.add_argument(
         "--out",
         type=Path,

@@ -7,14 +7,20 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .options import (
+    add_bag_options,
+    add_map_topic_option,
     add_planner_option,
     add_query_options,
     add_world_options,
+    check_bag_option,
     load_world_option,
     query_points,
+    write_bag_option,
 )
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from ..robot import Robot
     from ..trajectory import Trajectory
     from ..world import World
@@ -47,6 +53,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "scenario file for --case (default: scenarios.yaml beside the world file, or "
         "X.map.scen beside X.map)",
     )
+    add_map_topic_option(simulate)
     simulate.add_argument(
         "--robot",
         type=Path,
@@ -76,7 +83,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         metavar="DIR",
         help="folder to write (default: %(default)s)",
     )
-    simulate.add_argument("--force", action="store_true", help="replace an existing OUT folder")
+    simulate.add_argument(
+        "--force", action="store_true", help="replace an existing OUT folder (and --bag)"
+    )
+    add_bag_options(simulate)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -90,12 +100,13 @@ def run(args: argparse.Namespace) -> int:
 
     ou.setLogLevel(ou.LOG_ERROR)
     controller_named(args.controller)  # refused before the planning starts
+    check_bag_option(args)
     # Staged first, so an existing OUT is refused before the planning starts.
     with staged_folder(args.out, args.force, "choose another --out or pass --force") as staging:
         world = load_world_option(args)
         robot = load_robot(args.robot)
         scene = build_model(world, robot)
-        trajectory, query = _plan(args, world, robot)
+        planned, trajectory, query = _plan(args, world, robot)
         result = simulate_trajectory(trajectory, world, robot, args.controller, scene=scene)
         context = {
             "world": str(world.source) if world.source is not None else world.name,
@@ -104,6 +115,9 @@ def run(args: argparse.Namespace) -> int:
             "planned_clearance": planned_clearance(trajectory, world, robot),
         }
         written = write_outputs(staging, result, trajectory, world, robot, context)
+        write_bag_option(
+            args, world, robot, query["resolution"], planned, trajectory, result.executed
+        )
     deviation = result.deviation
     print(
         f"{args.planner}, {result.controller}: trajectory {trajectory.duration:.2f} s; "
@@ -119,9 +133,11 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _plan(args: argparse.Namespace, world: World, robot: Robot) -> tuple[Trajectory, dict]:
-    """The smooth TOPP-RA trajectory along the planner's simplified path, and what was
-    asked (for the report)."""
+def _plan(
+    args: argparse.Namespace, world: World, robot: Robot
+) -> tuple[np.ndarray, Trajectory, dict]:
+    """The planner's path, the smooth TOPP-RA trajectory along it simplified, and what
+    was asked (for the report)."""
     from ..checks import non_negative_number
     from ..errors import GridplanInputError
     from ..queries import QuerySolver
@@ -137,8 +153,8 @@ def _plan(args: argparse.Namespace, world: World, robot: Robot) -> tuple[Traject
     result = solver.solve(start, goal)
     if not result.solved:
         raise GridplanInputError(f"{args.planner} found no path: {result.status}")
-    path = solver.simplified(result.path)
-    trajectory = time_parameterize(path, robot, mode="smooth", si=solver.si)
+    simplified = solver.simplified(result.path)
+    trajectory = time_parameterize(simplified, robot, mode="smooth", si=solver.si)
     query = {
         "case": args.case,
         "start": list(start),
@@ -147,4 +163,4 @@ def _plan(args: argparse.Namespace, world: World, robot: Robot) -> tuple[Traject
         "resolution": resolution,
         "safety_margin": margin,
     }
-    return trajectory, query
+    return result.path, trajectory, query

@@ -24,6 +24,8 @@ from .samples import FIELDS, TrajectorySamples, TrajectoryState
 from .wheels import WheelPath
 
 CHECK_STEP = 1e-3
+# The step (s) of the samples a trajectory is written as: its CSV, JSON and bag /cmd_vel.
+SAMPLE_STEP = 0.01
 
 
 @dataclass(frozen=True)
@@ -86,7 +88,7 @@ class Trajectory:
             "yaw_rate": float(np.abs(s.omega).max() / robot.max_angular_speed),
         }
 
-    def to_csv(self, path: str | Path, dt: float = 0.01) -> None:
+    def to_csv(self, path: str | Path, dt: float = SAMPLE_STEP) -> None:
         """Write samples ``dt`` apart as CSV, after ``#`` comment lines with the duration
         and the limits."""
         samples = self.sample(dt)
@@ -97,7 +99,7 @@ class Trajectory:
             out.write(",".join(FIELDS) + "\n")
             np.savetxt(out, table, fmt="%.17g", delimiter=",")
 
-    def to_json(self, path: str | Path, dt: float = 0.01) -> None:
+    def to_json(self, path: str | Path, dt: float = SAMPLE_STEP) -> None:
         """Write ``{"duration", "dt", "limits", "samples": {field: [values]}}`` as JSON."""
         samples = {name: values.tolist() for name, values in asdict(self.sample(dt)).items()}
         document = {"duration": self.duration, "dt": dt, "limits": self.limits, "samples": samples}

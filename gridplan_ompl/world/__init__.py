@@ -21,6 +21,7 @@ from .occupancy import (
     occupancy_mesh,
     occupancy_mesh_world,
 )
+from .ros_bag import load_ros_bag
 from .ros_map import load_ros_map, map_server_values, read_map_yaml
 from .scenarios import Scenario, load_scenarios, own_scenarios, scenarios_beside
 from .world import Bounds, World, default_resolution, load_world
@@ -50,6 +51,7 @@ __all__ = [
     "load_mesh_world",
     "load_movingai_map",
     "load_movingai_queries",
+    "load_ros_bag",
     "load_ros_map",
     "load_scenarios",
     "load_world",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -12,6 +14,7 @@ from ompl import base as ob
 from ..collision import CollisionModel, FclValidityChecker, solid_labels
 from ..collision.triangles import TriangleMesh, bounds, plane_section
 from ..errors import GridplanInputError
+from ..grid.spec import GridSpec
 from ..robot import Robot
 from .stl import StlError, read_stl
 
@@ -62,6 +65,23 @@ class MeshWorld:
         """(K, 2, 2) segments (x, y) of the obstacles cut at ``height``."""
         segments, _ = plane_section(self.geometry, height)
         return segments[:, :, :2]
+
+    def obstacle_cells(self, robot: Robot, resolution: float) -> tuple[np.ndarray, GridSpec]:
+        """Which cells of the grid over ``bounds`` at ``resolution`` (the grid planners'
+        grid) hold an obstacle ``robot`` can meet, as a bool array ``[i, j]``, and the grid.
+
+        A cell is occupied when a vertical cylinder over the robot's height band, as wide
+        as the cell's circumscribed circle, at the cell's centre touches the mesh or stands
+        inside a solid: every obstacle point within the band lies in an occupied cell, and
+        an occupied cell's obstacle is at most 0.21 of a cell (half the diagonal less half
+        the side) beyond it. The robot's own radius is not added: these are the obstacles,
+        as a map holds them, not the places its centre may not go.
+        """
+        spec = GridSpec.from_bounds(*self.bounds, resolution)
+        cell = dataclasses.replace(robot, radius=spec.resolution / math.sqrt(2))
+        model = CollisionModel(self.geometry, cell, 0.0, self.component_labels)
+        centres = spec.cell_centres().reshape(-1, 2)
+        return ~model.are_valid(centres).reshape(spec.shape), spec
 
     def draw(self, ax: Axes, robot: Robot) -> None:
         """The obstacles cut at the robot's mid-height."""

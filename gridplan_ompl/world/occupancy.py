@@ -43,6 +43,9 @@ class OccupancyWorld:
     blocked unless ``allow_unknown``. A ``point_robot`` world checks the robot as a point
     (its radius is ignored; a safety margin still inflates it), as grid benchmarks count.
     ``y_down`` worlds are drawn with y growing downwards, as their files are read.
+    ``frame`` is the ROS frame the cells are placed in (a bag's map says its own);
+    ``note``, when given, ends ``describe``'s line (where in the file the cells come from
+    and how its values were read).
     """
 
     def __init__(
@@ -57,6 +60,8 @@ class OccupancyWorld:
         name: str = "map",
         source: Path | None = None,
         kind: str = "occupancy grid",
+        frame: str = "map",
+        note: str = "",
     ) -> None:
         cells = np.asarray(cells)
         if cells.ndim != 2 or not np.isin(cells, (FREE, OCCUPIED, UNKNOWN)).all():
@@ -73,6 +78,8 @@ class OccupancyWorld:
         self.name = name
         self.source = source
         self.kind = kind
+        self.frame = frame
+        self.note = note
         self.bounds = self.grid.bounds
 
     def robot_radius(self, robot: Robot, safety_margin: float = 0.0) -> float:
@@ -100,7 +107,7 @@ class OccupancyWorld:
             ax.invert_yaxis()
 
     def describe(self) -> str:
-        """One line: kind, name, size, occupied and unknown cells."""
+        """One line: kind, name, size, occupied and unknown cells, and the note."""
         nx, ny = self.grid.shape
         counts = np.bincount(self.cells.ravel(), minlength=3)
         line = (
@@ -111,7 +118,7 @@ class OccupancyWorld:
             line += (
                 f", {counts[UNKNOWN]} unknown ({'allowed' if self.allow_unknown else 'blocked'})"
             )
-        return line
+        return f"{line}; {self.note}" if self.note else line
 
 
 def blocked_rectangles(blocked: np.ndarray) -> np.ndarray:

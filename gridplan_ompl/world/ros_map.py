@@ -54,11 +54,8 @@ def load_ros_map(path: Path, allow_unknown: bool = False) -> OccupancyWorld:
     metadata = read_map_yaml(path)
     values = map_server_values(read_map_image(metadata.image, path), metadata)
     # Image rows run down from the top; the map's cell (0, 0) is the lower-left pixel.
-    cells = np.full(values.shape, FREE, dtype=np.int8)
-    cells[values >= GRID_OCCUPIED] = OCCUPIED
-    cells[values == GRID_UNKNOWN] = UNKNOWN
     return OccupancyWorld(
-        cells[::-1].T,
+        occupancy_cells(values)[::-1].T,
         metadata.origin,
         metadata.resolution,
         allow_unknown=allow_unknown,
@@ -66,6 +63,18 @@ def load_ros_map(path: Path, allow_unknown: bool = False) -> OccupancyWorld:
         source=path,
         kind="ROS map",
     )
+
+
+def occupancy_cells(values: np.ndarray) -> np.ndarray:
+    """The cell codes of OccupancyGrid values, as Nav2's costmap static layer reads them
+    with its defaults: each value as an unsigned byte, 255 (that is -1) unknown, 100 and
+    above occupied, the rest free. So -1 is unknown, 100 occupied, 0 to 99 free, and the
+    values no OccupancyGrid should hold (101 to 127, -128 to -2) occupied."""
+    byte = np.asarray(values).astype(np.int8).view(np.uint8)
+    cells = np.full(byte.shape, FREE, dtype=np.int8)
+    cells[byte >= GRID_OCCUPIED] = OCCUPIED
+    cells[byte == np.uint8(GRID_UNKNOWN & 0xFF)] = UNKNOWN
+    return cells
 
 
 def read_map_yaml(path: Path) -> MapMetadata:

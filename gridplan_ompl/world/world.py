@@ -19,6 +19,7 @@ from ..robot import Robot
 from .mesh import load_mesh_world
 from .movingai import load_movingai_map
 from .occupancy import OccupancyWorld
+from .ros_bag import BAG_SUFFIXES, is_ros_bag, load_ros_bag
 from .ros_map import load_ros_map
 
 if TYPE_CHECKING:
@@ -55,15 +56,25 @@ class World(Protocol):
         ...
 
 
-def load_world(path: str | Path | None = None, allow_unknown: bool = False) -> World:
+def load_world(
+    path: str | Path | None = None, allow_unknown: bool = False, map_topic: str | None = None
+) -> World:
     """Read a world file (default: the shipped ACE lab); its kind follows from its suffix.
 
-    A triangle mesh (STL, OBJ, PLY, ...) is a MeshWorld; a ROS map_server ``.yaml`` and a
-    MovingAI ``.map`` are OccupancyWorlds. ``allow_unknown`` lets the robot onto a ROS
-    map's unknown cells (MovingAI maps have none; meshes no cells).
+    A triangle mesh (STL, OBJ, PLY, ...) is a MeshWorld; a ROS map_server ``.yaml``, a
+    MovingAI ``.map`` and a ROS bag (a rosbag2 folder, ``.mcap``, ``.db3`` or ROS 1
+    ``.bag``: its OccupancyGrid on ``map_topic``, default ``/map``) are OccupancyWorlds.
+    ``allow_unknown`` lets the robot onto a ROS map's unknown cells (MovingAI maps have
+    none; meshes no cells).
     """
     path = Path(path) if path is not None else default_world_file()
     suffix = path.suffix.lower()
+    if is_ros_bag(path):
+        return load_ros_bag(path, map_topic, allow_unknown=allow_unknown)
+    if map_topic is not None:
+        raise GridplanInputError(
+            f"a map topic ({map_topic}) applies to a ROS bag only; world file {path} is not one"
+        )
     if suffix in MESH_SUFFIXES:
         return load_mesh_world(path)
     if suffix in ROS_MAP_SUFFIXES:
@@ -73,7 +84,8 @@ def load_world(path: str | Path | None = None, allow_unknown: bool = False) -> W
     raise GridplanInputError(
         f"world file {path} has an unknown kind ({path.suffix or 'no suffix'}); give a "
         f"triangle mesh ({', '.join(MESH_SUFFIXES)}), a ROS map_server map "
-        f"({', '.join(ROS_MAP_SUFFIXES)}) or a MovingAI map ({MOVINGAI_SUFFIX})"
+        f"({', '.join(ROS_MAP_SUFFIXES)}), a MovingAI map ({MOVINGAI_SUFFIX}) or a ROS bag "
+        f"(a rosbag2 folder, {', '.join(BAG_SUFFIXES)})"
     )
 
 
