@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -52,28 +53,34 @@ TF_MESSAGE = "tf2_msgs/msg/TFMessage"
 BAG_VERSION: Literal[8] = 8
 
 
+@dataclass(frozen=True)
+class BagRun:
+    """What a bag records: the ``world`` planned in (its ``/map``: a map world's own
+    cells, a mesh world's obstacle cells at the planning grid's ``resolution``), the
+    ``robot``, the planner's ``path`` (K, 2), the timed ``trajectory`` along it and the
+    physics run ``executed`` (None: no ``/odom`` and ``/tf``)."""
+
+    world: World
+    robot: Robot
+    resolution: float
+    path: np.ndarray
+    trajectory: Trajectory
+    executed: ExecutedRun | None = None
+
+
 def write_bag(
     folder: Path,
     name: str,
-    world: World,
-    robot: Robot,
-    resolution: float,
-    path: np.ndarray,
-    trajectory: Trajectory,
-    executed: ExecutedRun | None = None,
+    run: BagRun,
     *,
     storage: str = STORAGES[0],
     stamped: bool = False,
     start_ns: int | None = None,
 ) -> dict[str, int]:
-    """Write the bag into the empty ``folder`` (its storage file named ``name``, the bag's
-    final folder name) and return the message count per topic.
-
-    ``path`` (K, 2) is the planner's path, ``trajectory`` the timed trajectory along it,
-    ``executed`` the physics run (None: no ``/odom`` and ``/tf``); ``resolution`` is the
-    planning grid's, used for a mesh world's ``/map``. ``stamped`` writes ``/cmd_vel`` as
-    TwistStamped; ``start_ns`` is the first stamp (default: now).
-    """
+    """Write the bag of ``run`` into the empty ``folder`` (its storage file named
+    ``name``, the bag's final folder name) and return the message count per topic.
+    ``stamped`` writes ``/cmd_vel`` as TwistStamped; ``start_ns`` is the first stamp
+    (default: now)."""
     require_rosbags("writing a ROS bag")
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.typesys import Stores, get_typestore
@@ -81,6 +88,7 @@ def write_bag(
     from .trajectory.trajectory import SAMPLE_STEP
 
     start = time.time_ns() if start_ns is None else start_ns
+    world = run.world
     frame = world.frame if isinstance(world, OccupancyWorld) else MAP_FRAME
     if frame in (ODOM_FRAME, BASE_FRAME):
         raise GridplanInputError(
@@ -88,15 +96,15 @@ def write_bag(
             f"{ODOM_FRAME} -> {BASE_FRAME} tree uses; give a map in a fixed frame (map)"
         )
     messages = _Messages(get_typestore(Stores.ROS2_JAZZY))
-    values, origin, cell = map_values(world, robot, resolution)
-    samples = trajectory.sample(SAMPLE_STEP)
+    values, origin, cell = map_values(world, run.robot, run.resolution)
+    samples = run.trajectory.sample(SAMPLE_STEP)
     stamps = (start + np.round(samples.t * 1e9).astype(np.int64)).tolist()
     topics: dict[str, tuple[str, list[tuple[int, Any]]]] = {
         "/map": (
             OCCUPANCY_GRID,
             [(start, messages.occupancy_grid(values, origin, cell, frame, start))],
         ),
-        "/plan": (PATH, [(start, messages.path(path, frame, start))]),
+        "/plan": (PATH, [(start, messages.path(run.path, frame, start))]),
         "/cmd_vel": (
             TWIST_STAMPED if stamped else TWIST,
             [
@@ -105,8 +113,8 @@ def write_bag(
             ],
         ),
     }
-    if executed is not None:
-        odometry, transforms = messages.run(executed, frame, start)
+    if run.executed is not None:
+        odometry, transforms = messages.run(run.executed, frame, start)
         topics["/odom"] = (ODOMETRY, odometry)
         topics["/tf"] = (TF_MESSAGE, transforms)
     plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3

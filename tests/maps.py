@@ -149,3 +149,21 @@ def path_clearance(path: np.ndarray, low: np.ndarray, high: np.ndarray, reach: f
         if near.any():
             nearest = min(nearest, segment_clearance(a, b, low[near], high[near]))
     return nearest
+
+
+def write_room_stl(path: Path) -> Path:
+    """A 4 m x 3 m room with a box 0.5 m high in the middle (x 1.6-2.4, y 1-2), as an STL
+    file; the walls are kept 1 cm apart, so that each stays its own solid when read back."""
+    import trimesh
+
+    from gridplan_ompl.world.primitives import box
+
+    parts = [
+        box((0.0, 4.0), (0.0, 0.1), (0.0, 1.0)),
+        box((0.0, 4.0), (2.9, 3.0), (0.0, 1.0)),
+        box((0.0, 0.1), (0.11, 2.89), (0.0, 1.0)),
+        box((3.9, 4.0), (0.11, 2.89), (0.0, 1.0)),
+        box((1.6, 2.4), (1.0, 2.0), (0.0, 0.5)),
+    ]
+    trimesh.util.concatenate(parts).export(path)
+    return path

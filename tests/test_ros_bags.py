@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import trimesh
 import yaml
 from hypothesis import given
 from hypothesis import strategies as st
@@ -27,11 +26,10 @@ from gridplan_ompl.cli import main
 from gridplan_ompl.collision import CollisionModel
 from gridplan_ompl.queries import QuerySolver
 from gridplan_ompl.world import OCCUPIED, UNKNOWN, load_world, read_map_yaml
-from gridplan_ompl.world.primitives import box
 from gridplan_ompl.world.ros_bag import INSTALL_HINT, meant_float32
 from gridplan_ompl.world.ros_map import map_server_values, read_map_image
 
-from .maps import blocked_squares, path_clearance
+from .maps import blocked_squares, path_clearance, write_room_stl
 
 DATA = Path(__file__).parent / "data"
 DEPOT = DATA / "ros-maps" / "depot" / "depot.yaml"
@@ -366,18 +364,8 @@ def written(bags, room, tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def room(tmp_path_factory) -> Path:
-    """A 4 m x 3 m room with a low box in the middle, as an STL file (walls 1 cm apart, so
-    that each stays its own solid when read back)."""
-    parts = [
-        box((0.0, 4.0), (0.0, 0.1), (0.0, 1.0)),
-        box((0.0, 4.0), (2.9, 3.0), (0.0, 1.0)),
-        box((0.0, 0.1), (0.11, 2.89), (0.0, 1.0)),
-        box((3.9, 4.0), (0.11, 2.89), (0.0, 1.0)),
-        box((1.6, 2.4), (1.0, 2.0), (0.0, 0.5)),
-    ]
-    path = tmp_path_factory.mktemp("room") / "room.stl"
-    trimesh.util.concatenate(parts).export(path)
-    return path
+    """The room of ``write_room_stl``: walls and a low box."""
+    return write_room_stl(tmp_path_factory.mktemp("room") / "room.stl")
 
 
 def test_a_written_bag_is_a_rosbag2_folder_with_its_topics_and_qos(written):

@@ -22,7 +22,8 @@ from gridplan_ompl import (
 )
 from gridplan_ompl.cli import main
 from gridplan_ompl.simulation import planned_clearance, simulate_trajectory
-from gridplan_ompl.world.primitives import box
+
+from .maps import write_room_stl
 
 # What the planner keeps between the robot and the lab, so that a real run has room.
 SAFETY_MARGIN = 0.05
@@ -210,17 +211,8 @@ def test_cli_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, turtlebo
 
 
 def test_cli_simulates_in_a_world_file_of_its_own(tmp_path, capsys):
-    """A 4 m x 3 m room with a box in the middle, from an STL file (walls kept 1 cm apart,
-    so that each stays its own solid when the file is read back)."""
-    parts = [
-        box((0.0, 4.0), (0.0, 0.1), (0.0, 1.0)),
-        box((0.0, 4.0), (2.9, 3.0), (0.0, 1.0)),
-        box((0.0, 0.1), (0.11, 2.89), (0.0, 1.0)),
-        box((3.9, 4.0), (0.11, 2.89), (0.0, 1.0)),
-        box((1.6, 2.4), (1.0, 2.0), (0.0, 0.5)),
-    ]
-    world_file = tmp_path / "room.stl"
-    trimesh.util.concatenate(parts).export(world_file)
+    """A 4 m x 3 m room with a box in the middle, from an STL file."""
+    world_file = write_room_stl(tmp_path / "room.stl")
     out = tmp_path / "sim"
     argv = ["simulate", "--world", str(world_file), "--start", "0.6,0.6", "--goal", "3.4,2.4"]
     assert main([*argv, "--out", str(out)]) == 0, capsys.readouterr().err

@@ -7,7 +7,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..bag_writer import STORAGES, write_bag
+from ..bag_writer import STORAGES, BagRun, write_bag
 from ..benchmark.planners import PLANNER_FACTORIES
 from ..checks import Point, point
 from ..cluster import Cluster
@@ -17,12 +17,7 @@ from ..world import OccupancyWorld, World, load_scenarios, load_world, own_scena
 from ..world.ros_bag import require_rosbags
 
 if TYPE_CHECKING:
-    import numpy as np
     from matplotlib.figure import Figure
-
-    from ..robot import Robot
-    from ..simulation.run import ExecutedRun
-    from ..trajectory import Trajectory
 
 FIGURE_DPI = 120
 WORLD_HELP = (
@@ -96,23 +91,14 @@ def check_bag_option(args: argparse.Namespace) -> None:
         )
 
 
-def write_bag_option(
-    args: argparse.Namespace,
-    world: World,
-    robot: Robot,
-    resolution: float,
-    path: np.ndarray,
-    trajectory: Trajectory,
-    executed: ExecutedRun | None = None,
-) -> None:
+def write_bag_option(args: argparse.Namespace, run: BagRun) -> None:
     """Write the ``--bag`` folder all or nothing (nothing without ``--bag``) and say so."""
     if args.bag is None:
         return
     with staged_folder(args.bag, args.force, BAG_FIX) as staging:
         counts = write_bag(
-            staging, args.bag.name, world, robot, resolution, path, trajectory, executed,
-            storage=args.bag_storage, stamped=args.cmd_vel_stamped,
-        )  # fmt: skip
+            staging, args.bag.name, run, storage=args.bag_storage, stamped=args.cmd_vel_stamped
+        )
     topics = ", ".join(f"{topic} {count}" for topic, count in counts.items())
     print(f"bag         {args.bag} ({args.bag_storage}): {topics}")
 

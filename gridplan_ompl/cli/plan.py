@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from ompl import base as ob
 
+from ..bag_writer import BagRun
 from ..checks import Point
 from ..errors import GridplanInputError
 from ..planners import GridPlanner
@@ -135,7 +136,7 @@ def run(args: argparse.Namespace) -> int:
             world, robot, solver.planner, result, path_points(simplified), start, goal
         )
         figure.savefig(staging / "plan.png", dpi=FIGURE_DPI)
-        write_bag_option(args, world, robot, resolution, result.path, trajectory)
+        write_bag_option(args, BagRun(world, robot, resolution, result.path, trajectory))
     print(f"wrote       {', '.join(str(args.out / name) for name in OUTPUTS)}")
     return 0
 

@@ -92,6 +92,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from ompl import util as ou
 
+    from ..bag_writer import BagRun
     from ..robot import load_robot
     from ..simulation import build_model, planned_clearance, simulate_trajectory
     from ..simulation.controllers import controller_named
@@ -115,9 +116,8 @@ def run(args: argparse.Namespace) -> int:
             "planned_clearance": planned_clearance(trajectory, world, robot),
         }
         written = write_outputs(staging, result, trajectory, world, robot, context)
-        write_bag_option(
-            args, world, robot, query["resolution"], planned, trajectory, result.executed
-        )
+        recorded = BagRun(world, robot, query["resolution"], planned, trajectory, result.executed)
+        write_bag_option(args, recorded)
     deviation = result.deviation
     print(
         f"{args.planner}, {result.controller}: trajectory {trajectory.duration:.2f} s; "
