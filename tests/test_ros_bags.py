@@ -42,8 +42,10 @@ ROS1 = get_typestore(Stores.ROS1_NOETIC)
 NOT_ROTATED = (0.0, 0.0, 0.0, 1.0)
 
 
-def grid_message(store, data, width, height, origin=(0.0, 0.0), orientation=NOT_ROTATED):
-    """An OccupancyGrid as map_server publishes it (0.05 m cells, frame map)."""
+def grid_message(
+    store, data, width, height, origin=(0.0, 0.0), orientation=NOT_ROTATED, resolution=0.05
+):
+    """An OccupancyGrid as map_server publishes it (frame map)."""
     T = store.types
     header_type = T["std_msgs/msg/Header"]
     stamp = T["builtin_interfaces/msg/Time"](sec=12, nanosec=0)
@@ -55,7 +57,7 @@ def grid_message(store, data, width, height, origin=(0.0, 0.0), orientation=NOT_
     x, y, z, w = orientation
     info = T["nav_msgs/msg/MapMetaData"](
         map_load_time=stamp,
-        resolution=0.05,
+        resolution=resolution,
         width=width,
         height=height,
         origin=T["geometry_msgs/msg/Pose"](
@@ -242,6 +244,12 @@ def faulty(bags, tmp_path_factory) -> dict[str, tuple[list[str], str]]:
     short = write_ros2(
         folder / "short", [("/map", GRID, grid_message(ROS2, data[:-1], width, height))]
     )
+    flat = write_ros2(
+        folder / "flat", [("/map", GRID, grid_message(ROS2, data, width, height, resolution=0.0))]
+    )
+    huge = write_ros2(folder / "huge", [("/map", GRID, grid_message(ROS2, data, 10_000, 6_000))])
+    with Writer(folder / "silent", version=9) as writer:
+        writer.add_connection("/map", GRID, typestore=ROS2)
     (folder / "empty_folder").mkdir()
     (folder / "notes.txt").write_text("no bag\n")
     cut = {
@@ -266,6 +274,9 @@ def faulty(bags, tmp_path_factory) -> dict[str, tuple[list[str], str]]:
             [str(short)],
             f"holds {width * height - 1} values for {width} x {height} cells",
         ),
+        "zero resolution": ([str(flat)], "has resolution 0.0; it must be > 0"),
+        "too many cells": ([str(huge)], "has 60,000,000 cells, more than the 50,000,000"),
+        "no message": ([str(folder / "silent")], "topic /map holds no message"),
         "truncated .mcap": ([cut["mcap"]], f"{unreadable}: File end magic is invalid"),
         "truncated folder": ([cut["folder"]], unreadable),
         "truncated .db3": ([cut["db3"]], f"{unreadable}: .*malformed"),
@@ -283,7 +294,8 @@ def faulty(bags, tmp_path_factory) -> dict[str, tuple[list[str], str]]:
 
 @pytest.mark.parametrize(
     "fault",
-    ["no /map", "topic of another type", "rotated origin", "too few values", "truncated .mcap",
+    ["no /map", "topic of another type", "rotated origin", "too few values", "zero resolution",
+     "too many cells", "no message", "truncated .mcap",
      "truncated folder", "truncated .db3", "truncated ROS 1 bag", "folder without metadata",
      "missing bag", "another topic missing", "map topic on a YAML world", "unknown kind"],
 )  # fmt: skip
