@@ -4,7 +4,8 @@ A bag is a rosbag2 folder (``metadata.yaml`` beside its storage file), that stor
 alone (``.mcap`` or ``.db3``), or a ROS 1 ``.bag``; rosbags reads all of them without a
 ROS install. The world is the last message on the topic (``/map`` unless told), in log
 time, placed by its ``info``: resolution, origin (a rotated origin is refused, as for a
-map_server YAML) and the header's frame.
+map_server YAML; an unset, all-zero orientation counts as none, as Nav2 ignores it) and
+the header's frame.
 
 Values become cells by the map_server maps' rule (``ros_map.occupancy_cells``): -1
 unknown, 100 occupied, 0 to 99 free. A costmap published as an OccupancyGrid (Nav2's or
