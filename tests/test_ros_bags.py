@@ -551,3 +551,12 @@ def test_an_existing_bag_is_kept_without_force_and_a_bag_inside_out_refused(tmp_
     argv = ["plan", "--world", str(DEPOT), *query, "--out", str(tmp_path / "plan"), "--bag"]
     assert main([*argv, str(bag), "--force"]) == 0
     assert sorted(p.name for p in bag.iterdir()) == ["bag.mcap", "metadata.yaml"]
+
+
+def test_an_unset_orientation_counts_as_none(tmp_path):
+    cells = np.array([0, 100, -1, 0, 0, 0], dtype=np.int8)  # 3 x 2, bottom row first
+    unset = grid_message(ROS2, cells, 3, 2, origin=(1.5, -2.0), orientation=(0, 0, 0, 0))
+    world = load_world(write_ros2(tmp_path / "unset", [("/map", GRID, unset)]))
+    assert world.grid.origin == (1.5, -2.0) and world.cells.shape == (3, 2)
+    assert world.cells[1, 0] == OCCUPIED and world.cells[2, 0] == UNKNOWN
+    assert (world.cells[:, 1] == 0).all()
