@@ -4,7 +4,8 @@ for the lab's case 2, and the read time of a map from a bag against its YAML and
 1. Case 2 on the lab as ``gridplan plan --case case2`` plans it (JumpAStar, 5 cm) and as
    ``gridplan simulate --case case2`` runs it (5 cm safety margin, tracking controller):
    ``write_bag`` for each, MCAP and sqlite3, best of N; the folder's size; how long the
-   mesh's /map cells take of it (``MeshWorld.obstacle_cells``).
+   mesh's /map cells take of it (``MeshWorld.obstacle_cells``). A command pays once more,
+   in a fresh process: importing rosbags and building its typestore (measured apart).
 2. Nav2's depot map (604 x 307 cells) on /map, written with rosbags' own Writer as a
    rosbag2 MCAP folder, a sqlite3 folder and a ROS 1 bag: ``load_world`` of each against
    ``load_world`` of the YAML and PGM, best of N taken in turn; the ratio is bag / YAML.
@@ -14,6 +15,7 @@ Run: python benchmarks/bag_benchmark.py   (needs the ros extra: pip install '.[r
 
 from __future__ import annotations
 
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -81,6 +83,27 @@ def write_times(runs: dict[str, BagRun], scratch: Path) -> None:
             )
 
 
+FIRST_USE = """
+import time
+start = time.perf_counter()
+from rosbags.rosbag2 import Writer
+from rosbags.typesys import Stores, get_typestore
+imported = time.perf_counter()
+get_typestore(Stores.ROS2_JAZZY)
+print(imported - start, time.perf_counter() - imported)
+"""
+
+
+def first_use() -> None:
+    """What a fresh process pays before its first bag: the import and the typestore."""
+    times = [
+        [float(v) for v in subprocess.check_output([sys.executable, "-c", FIRST_USE]).split()]
+        for _ in range(REPEATS)
+    ]
+    imported, typestore = (min(column) for column in zip(*times, strict=True))
+    print(f"\nfirst use in a fresh process: import {imported:.3f} s, typestore {typestore:.3f} s")
+
+
 def depot_bags(scratch: Path) -> dict[str, Path]:
     """The depot on /map as rosbags' writers store it, in three forms."""
     metadata = read_map_yaml(DEPOT)
@@ -139,6 +162,7 @@ def main() -> None:
     print(f"best of {REPEATS}; Python {sys.version.split()[0]}\n")
     with tempfile.TemporaryDirectory() as scratch:
         write_times(case2_runs(), Path(scratch))
+        first_use()
         read_times(Path(scratch))
 
 
