@@ -29,7 +29,13 @@ from gridplan_ompl.world import OCCUPIED, UNKNOWN, load_world, read_map_yaml
 from gridplan_ompl.world.ros_bag import INSTALL_HINT, meant_float32
 from gridplan_ompl.world.ros_map import map_server_values, read_map_image
 
-from .maps import blocked_squares, path_clearance, write_room_stl
+from .maps import (
+    blocked_squares,
+    path_clearance,
+    pixel_centre,
+    write_corridor_map,
+    write_room_stl,
+)
 
 DATA = Path(__file__).parent / "data"
 DEPOT = DATA / "ros-maps" / "depot" / "depot.yaml"
@@ -356,16 +362,19 @@ def _table(path: Path) -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def written(bags, room, tmp_path_factory) -> Path:
-    """``plan --bag`` on the depot read from a bag, as MCAP with Twist and (a shorter
-    query) as sqlite3 with TwistStamped, and ``simulate --bag`` in the room."""
+    """``plan --bag`` on the depot read from a bag, as MCAP with Twist, on the corridor
+    map as sqlite3 with TwistStamped, and ``simulate --bag`` in the room."""
     folder = tmp_path_factory.mktemp("written")
+    start, goal = (f"--{name}={x!r},{y!r}" for name, (x, y) in
+                   (("start", pixel_centre(10, 40)), ("goal", pixel_centre(70, 40))))  # fmt: skip
     depot = ["plan", "--world", str(bags["rosbag2 folder (MCAP)"])]
     runs = [
         [*depot, f"--start={DEPOT_START[0]},{DEPOT_START[1]}",
          f"--goal={DEPOT_GOAL[0]},{DEPOT_GOAL[1]}",
          "--out", str(folder / "plan"), "--bag", str(folder / "plan_bag")],
-        [*depot, "--start=2,2", "--goal=6,3", "--out", str(folder / "stamped"),
-         "--bag", str(folder / "stamped_bag"), "--bag-storage", "sqlite3", "--cmd-vel-stamped"],
+        ["plan", "--world", str(write_corridor_map(folder)), start, goal,
+         "--out", str(folder / "stamped"), "--bag", str(folder / "stamped_bag"),
+         "--bag-storage", "sqlite3", "--cmd-vel-stamped"],
         ["simulate", "--world", str(room), "--start", "0.6,0.6", "--goal", "3.4,2.4",
          "--out", str(folder / "sim"), "--bag", str(folder / "sim_bag")],
     ]  # fmt: skip
@@ -535,21 +544,18 @@ def test_an_existing_bag_is_kept_without_force_and_a_bag_inside_out_refused(tmp_
     bag = tmp_path / "bag"
     bag.mkdir()
     (bag / "keep.txt").write_text("mine")
-    query = ["--start=2,2", "--goal=3,3"]
-    out = ["--out", str(tmp_path / "plan")]
+    (x0, y0), (x1, y1) = pixel_centre(10, 40), pixel_centre(20, 40)
+    plan = ["plan", "--world", str(write_corridor_map(tmp_path)), f"--start={x0},{y0}",
+            f"--goal={x1},{y1}", "--out", str(tmp_path / "plan")]  # fmt: skip
     for argv, message in (
-        (
-            [*out, "--bag", str(bag)],
-            "folder .*bag already exists; choose another --bag or pass --force",
-        ),
-        ([*out, "--bag", str(tmp_path / "plan" / "bag")], "lies inside --out"),
+        (["--bag", str(bag)], "folder .*bag already exists; choose another --bag or pass --force"),
+        (["--bag", str(tmp_path / "plan" / "bag")], "lies inside --out"),
     ):
-        assert main(["plan", "--world", str(DEPOT), *query, *argv]) == 2
+        assert main([*plan, *argv]) == 2
         error = capsys.readouterr().err
         assert re.search(message, error) and error.count("\n") == 1, error
     assert (bag / "keep.txt").read_text() == "mine" and not (tmp_path / "plan").exists()
-    argv = ["plan", "--world", str(DEPOT), *query, "--out", str(tmp_path / "plan"), "--bag"]
-    assert main([*argv, str(bag), "--force"]) == 0
+    assert main([*plan, "--bag", str(bag), "--force"]) == 0
     assert sorted(p.name for p in bag.iterdir()) == ["bag.mcap", "metadata.yaml"]
 
 
