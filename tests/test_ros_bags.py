@@ -171,7 +171,7 @@ def test_a_bag_of_the_depot_plans_the_yaml_worlds_path(bags, depot):
 
 
 @given(
-    digits=st.integers(min_value=1, max_value=9_999_999),
+    digits=st.integers(min_value=1, max_value=999_999),
     exponent=st.integers(min_value=-12, max_value=6),
 )
 def test_the_decimal_written_survives_a_float32(digits, exponent):

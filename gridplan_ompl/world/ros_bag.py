@@ -162,9 +162,10 @@ def meant_float32(value: float) -> float:
     """The shortest decimal that rounds to the same float32 as ``value``, as a float.
 
     A float32 field (an OccupancyGrid's resolution) reads back widened: 0.05 is stored
-    as 0.05000000074505806. Every decimal of up to 7 significant digits survives a
-    float32 and is the shortest one that rounds to it, so this recovers what was written.
-    """
+    as 0.05000000074505806. Every decimal of up to 6 significant digits (float32's
+    guaranteed precision) is the shortest one that rounds to its float32, so this
+    recovers what was written; most of 7 digits too, not all (8590059000 comes back
+    as 8590058000)."""
     return float(np.format_float_scientific(np.float32(value), unique=True))
 
 
