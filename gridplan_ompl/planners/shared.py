@@ -10,10 +10,11 @@ A checker written in Python (ours, or a user's ``StateValidityChecker`` subclass
 its grids for as long as it lives (a ``WeakKeyDictionary`` of plain data), so planners
 made one after another on it share them too. A checker that cannot be weakly referenced
 (OMPL's own, or the wrapper OMPL makes of a plain Python function) is found by its
-``id``: its grid holds it, which keeps that id from being reused while the grid lives,
-and the planners hold the grid, so the grid and the checker go with the last planner on
-them. No module global holds an OMPL object, so a script ends without nanobind's leak
-warnings.
+``id``: its grid holds it, which keeps that id from being reused while the grid lives.
+Such a grid lives while a planner holds it or while it is among the last few grids used
+(``RECENT_GRIDS``), so that planners made one after another on a setup share it too; the
+recent ones are let go at exit, before nanobind looks for objects still alive, so a
+script ends without its leak warnings.
 
 The checker must not change its answers under a planner (OMPL assumes the same):
 ``clear()`` forgets a planner's search, not what the checker answered.
@@ -21,6 +22,8 @@ The checker must not change its answers under a planner (OMPL assumes the same):
 
 from __future__ import annotations
 
+import atexit
+import collections
 import math
 import weakref
 from dataclasses import dataclass, field
@@ -70,6 +73,10 @@ _BY_CHECKER: weakref.WeakKeyDictionary[object, dict[tuple, SharedGrid]] = (
     weakref.WeakKeyDictionary()
 )
 _BY_ID: weakref.WeakValueDictionary[tuple, SharedGrid] = weakref.WeakValueDictionary()
+# Grids of checkers found by id that stay alive after their last planner: the most recent.
+RECENT_GRIDS = 4
+_RECENT: collections.deque[SharedGrid] = collections.deque(maxlen=RECENT_GRIDS)
+atexit.register(_RECENT.clear)
 
 
 def shared_grid(si: ob.SpaceInformation, resolution: float) -> SharedGrid:
@@ -90,6 +97,9 @@ def shared_grid(si: ob.SpaceInformation, resolution: float) -> SharedGrid:
         grid = _BY_ID.get((id(checker), *key))
         if grid is None:
             grid = _BY_ID[(id(checker), *key)] = _new_grid(si, resolution, checker)
+        if grid in _RECENT:
+            _RECENT.remove(grid)
+        _RECENT.appendleft(grid)
         return grid
     if key not in grids:
         grids[key] = _new_grid(si, resolution, None)
