@@ -22,7 +22,9 @@ from ompl import util as ou
 
 from gridplan_ompl import GridAStar, JumpAStar, JumpPointSearch, ModifiedAStar, ThetaStar
 
-PLANNERS = {p.__name__: p for p in (GridAStar, ModifiedAStar, JumpAStar, JumpPointSearch, ThetaStar)}
+PLANNERS = {
+    p.__name__: p for p in (GridAStar, ModifiedAStar, JumpAStar, JumpPointSearch, ThetaStar)
+}
 
 
 class Plane2DEnvironment:

@@ -7,11 +7,10 @@ need: the vertical collision cylinder that bounds the robot body, the two contin
 wheel joints, the drive limits, and the robot's total mass and inertia.
 
 Importing yourdfpy takes about half a second (it imports trimesh), more than a whole
-planning query: a robot once read is kept in a cache folder (``GRIDPLAN_CACHE_DIR``, else
-``$XDG_CACHE_HOME/gridplan_ompl``, else ``~/.cache/gridplan_ompl``) under a digest of the
-file's bytes, this reader's source and yourdfpy's version, so later processes read it
-back without yourdfpy. A file that fails to read is never kept; a cache that cannot be
-read or written is ignored.
+planning query: a robot once read is kept in the package's cache folder (``cache.py``)
+under a digest of the file's bytes, this reader's source and yourdfpy's version, so later
+processes read it back without yourdfpy. A file that fails to read is never kept; a
+cache that cannot be read or written is ignored.
 """
 
 from __future__ import annotations
@@ -21,8 +20,6 @@ import dataclasses
 import hashlib
 import json
 import math
-import os
-import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from importlib import metadata
@@ -31,6 +28,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .cache import cache_folder, write_atomically
 from .checks import positive_number
 from .errors import GridplanInputError
 from .resources import default_robot_file
@@ -85,7 +83,7 @@ def load_robot(path: str | Path | None = None) -> Robot:
         return _robot_from_json(json.loads(kept.read_text()), path)
     robot = _RobotFileReader(path).read()
     with contextlib.suppress(OSError):
-        _write_atomically(kept, json.dumps(_robot_to_json(robot)))
+        write_atomically(kept, json.dumps(_robot_to_json(robot)).encode())
     return robot
 
 
@@ -95,10 +93,7 @@ def _cache_file(path: Path) -> Path:
     digest = hashlib.sha256(path.read_bytes())
     digest.update(Path(__file__).read_bytes())
     digest.update(metadata.version("yourdfpy").encode())
-    folder = os.environ.get("GRIDPLAN_CACHE_DIR") or Path(
-        os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache", "gridplan_ompl"
-    )
-    return Path(folder) / "robots" / f"{digest.hexdigest()}.json"
+    return cache_folder("robots") / f"{digest.hexdigest()}.json"
 
 
 def _robot_to_json(robot: Robot) -> dict:
@@ -112,19 +107,6 @@ def _robot_from_json(fields: dict, path: Path) -> Robot:
         return tuple(tuples(item) for item in value) if isinstance(value, list) else value
 
     return Robot(**{name: tuples(value) for name, value in fields.items()}, source=path)
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    """``text`` into ``path``, which another process never sees half written."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.NamedTemporaryFile("w", dir=path.parent, delete=False) as file:
-        try:
-            file.write(text)
-            file.close()
-            os.replace(file.name, path)
-        except BaseException:
-            Path(file.name).unlink(missing_ok=True)
-            raise
 
 
 class _RobotFileReader:

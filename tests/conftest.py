@@ -25,6 +25,9 @@ from gridplan_ompl.world import load_world
 # Robots read from URDF are kept in a cache folder: one of this session's own, so that
 # the tests read every robot file for real once (subprocesses inherit it).
 os.environ["GRIDPLAN_CACHE_DIR"] = tempfile.mkdtemp(prefix="gridplan-cache-")
+# Validity grids are built for real in every test (which counts the checker's calls);
+# tests/test_grid_cache.py turns the grid cache on where it tests it.
+os.environ["GRIDPLAN_NO_CACHE"] = "1"
 
 
 @pytest.fixture(scope="session")

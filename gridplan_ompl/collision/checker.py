@@ -3,6 +3,8 @@
 A model answers ``is_valid(x, y)``, ``are_valid(points)`` and
 ``interior_motions_valid(starts, ends, segments)``; the checker hands OMPL's per-state
 query to the first and offers the other two as the batch queries of ``batch_validity``.
+Its ``content_digest`` names everything the answers depend on, so that a grid built from
+them can be kept on disk (``grid/cache.py``).
 """
 
 from __future__ import annotations
@@ -17,6 +19,8 @@ from .model import CollisionModel
 
 class ValidityModel(Protocol):
     def is_valid(self, x: float, y: float) -> bool: ...
+
+    def content_digest(self) -> bytes: ...
 
     def are_valid(self, points: np.ndarray) -> np.ndarray: ...
 
@@ -38,6 +42,9 @@ class ModelValidityChecker(ob.StateValidityChecker):
 
     def are_valid(self, points: np.ndarray) -> np.ndarray:
         return self.model.are_valid(points)
+
+    def content_digest(self) -> bytes:
+        return self.model.content_digest()
 
     def interior_motions_valid(
         self, starts: np.ndarray, ends: np.ndarray, segments: int

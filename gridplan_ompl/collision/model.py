@@ -11,6 +11,7 @@ answers equal ``is_valid``'s.
 
 from __future__ import annotations
 
+import hashlib
 import math
 
 import fcl
@@ -53,6 +54,7 @@ class CollisionModel:
         self.safety_margin = non_negative_number(safety_margin, "safety margin (m)")
         self.radius = robot.radius + self.safety_margin
         band = (robot.ground_clearance, robot.height)
+        self._digest = _digest(mesh, self.radius, band)
         self._z = (band[0] + band[1]) / 2
 
         bvh = fcl.BVHModel()
@@ -72,6 +74,11 @@ class CollisionModel:
         self._raster_x0, self._raster_y0 = (float(v) for v in self.raster.origin)
         self._raster_scale = 1.0 / self.raster.spacing
         self._raster_last_j, self._raster_last_i = (n - 1 for n in self.raster.shape)
+
+    def content_digest(self) -> bytes:
+        """A digest of all the answers depend on: the mesh, the cylinder's radius (with
+        the margin) and its height band."""
+        return self._digest
 
     def _place(self, x: float, y: float) -> None:
         self._position[0] = x
@@ -144,3 +151,11 @@ class CollisionModel:
             return 0.0
         self._place(x, y)
         return float(fcl.distance(self._robot, self._scene))
+
+
+def _digest(mesh: TriangleMesh, radius: float, band: tuple[float, float]) -> bytes:
+    digest = hashlib.sha256(b"mesh")
+    for array in (np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int64)):
+        digest.update(np.ascontiguousarray(array).tobytes())
+    digest.update(np.array([radius, *band]).tobytes())
+    return digest.digest()

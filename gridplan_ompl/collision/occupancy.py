@@ -26,6 +26,7 @@ certifies most grid moves without a motion check at all.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
 
@@ -97,6 +98,17 @@ class OccupancyDiskModel:
 
     def is_valid(self, x: float, y: float) -> bool:
         return bool(_position_valid(float(x), float(y), *self._args))
+
+    def content_digest(self) -> bytes:
+        """A digest of all the answers depend on: the blocked cells, where the grid lies,
+        what lies beyond it and the radius."""
+        grid = self.grid
+        digest = hashlib.sha256(b"occupancy")
+        digest.update(np.array(grid.shape, dtype=np.int64).tobytes())
+        digest.update(np.packbits(grid.blocked).tobytes())
+        digest.update(np.array([*grid.origin, grid.resolution, self.radius]).tobytes())
+        digest.update(bytes([grid.beyond_blocked]))
+        return digest.digest()
 
     def are_valid(self, points: np.ndarray) -> np.ndarray:
         """``is_valid`` of each row of an (N, 2) array, as an (N,) bool array."""

@@ -26,6 +26,7 @@ from ompl import base as ob
 
 from ..batch_validity import free_radii, motions_valid, states_valid
 from .directions import DIRECTIONS, FORWARD, OPPOSITE
+from .progress import Progress
 from .spec import GridSpec
 
 # Cell states of ValidityGrid.cells.
@@ -33,9 +34,6 @@ UNKNOWN, VALID, INVALID = 0, 1, 2
 
 # Cells whose radii one block of the build asks for: bounds the temporary arrays.
 _CELLS_PER_BLOCK = 200_000
-
-# A build reports progress as (cells done, cells in all).
-Progress = Callable[[int, int], None]
 
 
 def _never() -> bool:

@@ -34,6 +34,8 @@ from .. import compilation
 from ..batch_validity import BatchStateChecker, free_radii, motions_valid, offers
 from ..errors import GridplanInputError
 from ..grid import GridSpec, ValidityGrid
+from ..grid import cache as grid_cache
+from ..grid.progress import build_progress
 from ..grid.validity import build
 from . import search
 from .graph import GraphRule, NotReady, SearchGraph
@@ -214,8 +216,19 @@ class GridPlanner(ob.Planner):
         return offers(checker, BatchStateChecker) and not graph.complete
 
     def _build(self, graph: SearchGraph, should_stop: Callable[[], bool]) -> bool:
+        """Build the whole grid, or load it from the disk cache, and make the graph ready;
+        False if ``should_stop()`` came first (what was built is kept)."""
         si = self.getSpaceInformation()
-        return build(si, graph.validity, should_stop) and graph.make_all_ready(si, should_stop)
+        validity = graph.validity
+        if not validity.complete:
+            key = grid_cache.grid_key(si, validity.spec)
+            if key is None or not grid_cache.load(validity, key):
+                with build_progress(validity.spec.cell_count) as progress:
+                    if not build(si, validity, should_stop, progress):
+                        return False
+                if key is not None:
+                    grid_cache.save(validity, key)
+        return graph.make_all_ready(si, should_stop)
 
     def _solve(self, ptc: ob.PlannerTerminationCondition) -> int:
         self.stats = SearchStats()
