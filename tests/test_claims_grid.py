@@ -429,7 +429,9 @@ def test_cells_and_motions_decided_one_by_one_are_the_built_grid_s():
     validity = ValidityGrid.undecided(spec)
     nodes = np.arange(spec.cell_count)
     assert (validity.cells == UNKNOWN).all()
-    assert decide_cells(si, validity, nodes[::2]) and decide_cells(si, validity, nodes)
+    nx, ny = spec.shape
+    assert decide_cells(si, validity, (0, nx // 2, 0, ny)) and not validity.cells[-1]
+    assert decide_cells(si, validity, (0, nx, 0, ny))
     np.testing.assert_array_equal(validity.cells, whole.cells)
     ny = spec.shape[1]
     i, j = np.divmod(nodes, ny)

@@ -290,7 +290,8 @@ def test_outside_a_grid_with_free_surroundings_the_disk_still_reaches_its_edge_c
 
 def test_the_clearance_raster_is_the_distance_between_cell_centres():
     """Cell by cell: the distance in cells to the nearest blocked cell's centre, the blocked
-    ring beyond the grid included, or inf without any blocked cell (brute force)."""
+    ring beyond the grid included, or inf without any blocked cell (brute force), never
+    above it in its float32 rounding."""
     from gridplan_ompl.collision.occupancy import _clearance_cells
 
     rng = np.random.default_rng(4)
@@ -301,6 +302,8 @@ def test_the_clearance_raster_is_the_distance_between_cell_centres():
         centres = np.argwhere(padded) - 1
         i, j = np.indices(blocked.shape)
         expected = np.hypot(i[..., None] - centres[:, 0], j[..., None] - centres[:, 1]).min(axis=-1)
-        np.testing.assert_allclose(_clearance_cells(grid), expected)
+        clearance = _clearance_cells(grid)
+        assert clearance.dtype == np.float32 and (clearance <= expected).all()
+        np.testing.assert_allclose(clearance, expected, rtol=1e-7)
     empty = OccupancyGrid(np.zeros((3, 2), dtype=bool), (0.0, 0.0), 1.0, beyond_blocked=False)
     assert np.isinf(_clearance_cells(empty)).all()

@@ -147,14 +147,19 @@ class OccupancyValidityChecker(ModelValidityChecker):
 
 def _clearance_cells(grid: OccupancyGrid) -> np.ndarray:
     """(nx, ny) distance in cells from each cell's centre to the nearest blocked cell's
-    centre, cells beyond the grid included (inf where nothing is blocked)."""
+    centre, cells beyond the grid included (inf where nothing is blocked), as float32
+    rounded down (4 bytes a cell; the shortcuts that read it need a lower bound)."""
     from scipy import ndimage  # here, not at import: it adds 0.1 s to every process
 
     padded = np.pad(grid.blocked, 1, constant_values=grid.beyond_blocked)
     if not padded.any():
-        return np.full(grid.shape, np.inf)
+        return np.full(grid.shape, np.inf, dtype=np.float32)
+    exact = ndimage.distance_transform_edt(~padded)[1:-1, 1:-1]
     # Contiguous, as the grid: one compiled signature serves every grid.
-    return np.ascontiguousarray(ndimage.distance_transform_edt(~padded)[1:-1, 1:-1])
+    clearance = np.ascontiguousarray(exact, dtype=np.float32)
+    above = clearance > exact
+    clearance[above] = np.nextafter(clearance[above], np.float32(0))
+    return clearance
 
 
 @numba.njit(cache=True)

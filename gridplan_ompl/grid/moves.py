@@ -49,12 +49,6 @@ def grown(rectangle: Rectangle, reach: int, shape: tuple[int, int]) -> Rectangle
     return (max(0, i0 - reach), min(nx, i1 + reach), max(0, j0 - reach), min(ny, j1 + reach))
 
 
-def rectangle_nodes(rectangle: Rectangle, ny: int) -> np.ndarray:
-    """The flattened nodes of a rectangle."""
-    i0, i1, j0, j1 = rectangle
-    return (np.arange(i0, i1)[:, None] * ny + np.arange(j0, j1)[None, :]).reshape(-1)
-
-
 @numba.njit(cache=True)
 def accept_cells(cells, nx, ny, rectangle, footprint, accepted):
     """``accepted[n]`` for the cells n of ``rectangle``: every cell at a footprint offset
@@ -88,10 +82,18 @@ def cells_allow(accepted, nx, ny, i, j, d, directions, rule):
 def moves_to_decide(accepted, decided, nx, ny, rectangle, rule):
     """(nodes, directions) of the moves from the cells of ``rectangle`` that the cells
     allow and whose motion is not decided yet, each motion once."""
+    count = _undecided_moves(accepted, decided, nx, ny, rectangle, rule, None, None)
+    nodes = np.empty(count, dtype=np.int64)
+    directions = np.empty(count, dtype=np.int64)
+    _undecided_moves(accepted, decided, nx, ny, rectangle, rule, nodes, directions)
+    return nodes, directions
+
+
+@numba.njit(cache=True)
+def _undecided_moves(accepted, decided, nx, ny, rectangle, rule, nodes, directions):
+    """Count the moves ``moves_to_decide`` lists, writing them where arrays are given."""
     i0, i1, j0, j1 = rectangle
     count = 0
-    nodes = np.empty(8 * (i1 - i0) * (j1 - j0), dtype=np.int64)
-    directions = np.empty(len(nodes), dtype=np.int64)
     for i in range(i0, i1):
         for j in range(j0, j1):
             n = i * ny + j
@@ -106,10 +108,11 @@ def moves_to_decide(accepted, decided, nx, ny, rectangle, rule):
                     and (decided[n] >> d) & 1 == 0
                     and cells_allow(accepted, nx, ny, i, j, d, DIRECTIONS, rule)
                 ):
-                    nodes[count] = n
-                    directions[count] = d
+                    if nodes is not None:
+                        nodes[count] = n
+                        directions[count] = d
                     count += 1
-    return nodes[:count], directions[:count]
+    return count
 
 
 @numba.njit(cache=True)

@@ -91,15 +91,17 @@ class ValidityGrid:
 def decide_cells(
     si: ob.SpaceInformation,
     grid: ValidityGrid,
-    nodes: np.ndarray,
+    rectangle: tuple[int, int, int, int],
     should_stop: Callable[[], bool] = _never,
 ) -> bool:
-    """Decide the undecided cells among ``nodes``; False if ``should_stop()`` came first
-    (what was decided by then is kept)."""
-    nodes = np.asarray(nodes, dtype=np.int64)
-    nodes = nodes[grid.cells[nodes] == UNKNOWN]
-    if len(nodes) == 0:
+    """Decide the undecided cells of ``rectangle`` ([i0, i1) x [j0, j1)); False if
+    ``should_stop()`` came first (what was decided by then is kept)."""
+    i0, i1, j0, j1 = rectangle
+    nx, ny = grid.spec.shape
+    i, j = np.nonzero(grid.cells.reshape(nx, ny)[i0:i1, j0:j1] == UNKNOWN)
+    if len(i) == 0:
         return True
+    nodes = (i + i0) * ny + (j + j0)
     valid = states_valid(si, grid.spec.node_centres(nodes), should_stop)
     if valid is None:
         return False

@@ -27,7 +27,6 @@ from ..grid.moves import (
     footprint_offsets,
     grown,
     moves_to_decide,
-    rectangle_nodes,
 )
 from ..grid.validity import ValidityGrid, decide_cells, decide_motions
 from . import search
@@ -153,7 +152,7 @@ class SearchGraph:
         validity, shape = self.validity, self.spec.shape
         nx, ny = shape
         window = grown(rectangle, self._cells_reach, shape)
-        if not decide_cells(si, validity, rectangle_nodes(window, ny), should_stop):
+        if not decide_cells(si, validity, window, should_stop):
             return False
         accepted = self.accepted.reshape(-1)
         with_moves = grown(rectangle, self._moves_reach, shape)
