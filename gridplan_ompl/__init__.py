@@ -5,6 +5,7 @@ from typing import Any
 from .collision import CollisionModel, FclValidityChecker
 from .errors import GridplanInputError
 from .planners import (
+    ClearanceObjective,
     GridAStar,
     GridPlanner,
     JumpAStar,
@@ -18,6 +19,7 @@ from .robot import Robot, load_robot
 from .world import MeshWorld, Scenario, World, load_scenarios, load_world
 
 __all__ = [
+    "ClearanceObjective",
     "CollisionModel",
     "FclValidityChecker",
     "GridAStar",

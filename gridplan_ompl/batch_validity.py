@@ -50,6 +50,14 @@ class BatchMotionChecker(Protocol):
         ...
 
 
+@runtime_checkable
+class ClearanceChecker(Protocol):
+    def clearances(self, points: np.ndarray, up_to: float) -> np.ndarray:
+        """``clearance`` (OMPL's: the distance from the robot to the nearest obstacle) of
+        each row of an (N, 2) array, exact where below ``up_to``; (N,) float."""
+        ...
+
+
 def _never() -> bool:
     return False
 
@@ -242,3 +250,19 @@ def _answer(answer: object, count: int, method: str, kind: type = bool) -> np.nd
             f"queries; it must return one {kind.__name__} per query"
         )
     return values
+
+
+def clearances(si: ob.SpaceInformation, points: np.ndarray, up_to: float) -> np.ndarray:
+    """The checker's clearance of each (x, y) row of ``points``: batched where it offers
+    it, else ``clearance`` state by state (OMPL's StateValidityChecker has one; a checker
+    that does not override it says 0 everywhere)."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    checker = si.getStateValidityChecker()
+    if offers(checker, ClearanceChecker):
+        return _answer(checker.clearances(points, up_to), len(points), "clearances", float)
+    state = si.allocState()
+    answers = np.empty(len(points))
+    for k, (x, y) in enumerate(points.tolist()):
+        state[0], state[1] = x, y
+        answers[k] = checker.clearance(state)
+    return answers

@@ -133,19 +133,30 @@ def test_an_error_inside_a_solve_is_a_crash_with_its_traceback_in_the_log(planne
     assert f"Error:   {planner.getName()}: {message}\nTraceback (most recent call last):" in err
 
 
+class PointGoal(ob.Goal):
+    """A goal that is no region: it says whether a state satisfies it, nothing more."""
+
+    def isSatisfied(self, state: ob.State) -> bool:
+        return state[0] > 4.0
+
+
 @pytest.mark.parametrize("planner_class", ALL_PLANNERS)
-def test_only_a_single_goal_state_is_understood(planner_class, capfd):
+def test_a_goal_that_is_no_region_is_refused_by_name(planner_class, capfd):
     ss = array_setup(np.ones((5, 5), dtype=bool), (0, 0), (4, 4))
     si = ss.getSpaceInformation()
-    goals = ob.GoalStates(si)  # several goal states (it has a getState(index) too)
-    goals.addState(state(si, 4.5, 4.5))
-    ss.getProblemDefinition().setGoal(goals)
+    ss.getProblemDefinition().setGoal(PointGoal(si))
     planner = planner_class(si, resolution=1.0)
     ss.setPlanner(planner)
     capfd.readouterr()
     assert ss.solve(5.0).getStatus() == ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE
     log = capfd.readouterr().err
-    assert logged(log, "Error", planner, "the goal must be a single goal state")
+    assert logged(
+        log,
+        "Error",
+        planner,
+        "a goal of type PointGoal is not one the grid planners plan for: give a GoalState, "
+        "GoalStates or a GoalRegion with distanceGoal",
+    )
     assert "Traceback" not in log
 
 
@@ -512,8 +523,8 @@ def test_key_cells_are_the_start_lattice_the_frontier_and_the_goal():
         for i, j in np.ndindex(9, 8):
             on_lattice = (i - start[0]) % 2 == 0 and (j - start[1]) % 2 == 0
             expected = on_lattice or bool(frontier[i, j]) or (i, j) == goal
-            node, first, last = i * 8 + j, start[0] * 8 + start[1], goal[0] * 8 + goal[1]
-            assert _is_key(node, first, last, 8, frontier.reshape(-1)) == expected
+            query = search.Query(start[0] * 8 + start[1], goal[0] * 8 + goal[1], search.OCTILE)
+            assert _is_key(i * 8 + j, query, 8, frontier.reshape(-1)) == expected
 
 
 # --- Jump Point Search's irregular cells and its path -------------------------------------

@@ -9,6 +9,7 @@ them can be kept on disk (``grid/cache.py``).
 
 from __future__ import annotations
 
+import math
 from typing import Protocol
 
 import numpy as np
@@ -68,3 +69,6 @@ class FclValidityChecker(ModelValidityChecker):
 
     def clearance(self, state: ob.State) -> float:
         return self.model.clearance(state[0], state[1])
+
+    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
+        return self.model.clearances(points, up_to)

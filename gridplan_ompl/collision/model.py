@@ -152,6 +152,12 @@ class CollisionModel:
         self._place(x, y)
         return float(fcl.distance(self._robot, self._scene))
 
+    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
+        """``clearance`` of each row of an (N, 2) array (``up_to`` is a hint that larger
+        values need not be exact, which FCL's distances do not use)."""
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        return np.array([self.clearance(x, y) for x, y in points.tolist()])
+
 
 def _digest(mesh: TriangleMesh, radius: float, band: tuple[float, float]) -> bytes:
     digest = hashlib.sha256(b"mesh")

@@ -115,6 +115,18 @@ class OccupancyDiskModel:
         points = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
         return _positions_valid(points, *self._args)
 
+    def clearance(self, x: float, y: float) -> float:
+        """The distance from the robot's disk to the nearest blocked square; 0 where
+        invalid."""
+        return float(self.clearances(np.array([[x, y]]))[0])
+
+    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
+        """``clearance`` of each row of an (N, 2) array, exact where below ``up_to`` (and at
+        least ``up_to`` elsewhere: far from every blocked square, finding the nearest one
+        exactly takes time that a caller who needs no more than ``up_to`` spares)."""
+        points = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
+        return _clearances(points, float(up_to), *self._args)
+
     def free_radii(self, points: np.ndarray) -> np.ndarray:
         """For each row of an (N, 2) array: -inf where invalid, else a distance r >= 0 such
         that every position closer than r is valid too; (N,) float."""
@@ -143,6 +155,12 @@ class OccupancyValidityChecker(ModelValidityChecker):
 
     def free_radii(self, points: np.ndarray) -> np.ndarray:
         return self.model.free_radii(points)
+
+    def clearance(self, state: ob.State) -> float:
+        return self.model.clearance(state[0], state[1])
+
+    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
+        return self.model.clearances(points, up_to)
 
 
 def _clearance_cells(grid: OccupancyGrid) -> np.ndarray:
@@ -422,3 +440,38 @@ def _free_radius(x, y, blocked, clearance, x0, y0, resolution, radius, beyond_bl
                 dy = _gap(y, y0 + b * resolution, y0 + (b + 1) * resolution)
                 nearest = min(nearest, math.sqrt(dx * dx + dy * dy))
     return max(0.0, nearest - radius - slack)
+
+
+@numba.njit(cache=True)
+def _clearances(points, up_to, blocked, clearance, x0, y0, resolution, radius, beyond_blocked):
+    out = np.empty(points.shape[0])
+    for k in range(points.shape[0]):
+        x, y = points[k, 0], points[k, 1]
+        valid = _position_valid(
+            x, y, blocked, clearance, x0, y0, resolution, radius, beyond_blocked
+        )
+        if not valid:
+            out[k] = 0.0
+            continue
+        i = math.floor((x - x0) / resolution)
+        j = math.floor((y - y0) / resolution)
+        # The nearest blocked square's centre: ``cells`` from the cell's centre, or beyond
+        # the grid (then the window reaches past its ring of cells).
+        inside = 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]
+        cells = clearance[i, j] if inside else np.inf
+        lower_bound = (cells - _SQRT2) * resolution - radius
+        if lower_bound >= up_to:
+            out[k] = lower_bound
+            continue
+        reach = min(cells + 3.0, (up_to + radius) / resolution + 3.0)
+        # Off the grid, the blocked cells are on it or in its ring beyond.
+        window = math.ceil(min(reach, max(blocked.shape) + abs(i) + abs(j) + 3.0))
+        nearest = np.inf
+        for a in range(i - window, i + window + 1):
+            dx = _gap(x, x0 + a * resolution, x0 + (a + 1) * resolution)
+            for b in range(j - window, j + window + 1):
+                if _blocked_at(blocked, a, b, beyond_blocked):
+                    dy = _gap(y, y0 + b * resolution, y0 + (b + 1) * resolution)
+                    nearest = min(nearest, math.sqrt(dx * dx + dy * dy))
+        out[k] = max(0.0, min(nearest - radius, max(up_to, lower_bound)))
+    return out

@@ -6,9 +6,11 @@ from .grid_astar import GridAStar
 from .jump_astar import JumpAStar
 from .jump_point_search import JumpPointSearch
 from .modified_astar import ModifiedAStar
+from .objectives import ClearanceObjective
 from .theta_star import ThetaStar
 
 __all__ = [
+    "ClearanceObjective",
     "GridAStar",
     "GridPlanner",
     "JumpAStar",

@@ -32,13 +32,16 @@ from ompl import util as ou
 
 from .. import compilation
 from ..batch_validity import BatchStateChecker, free_radii, motions_valid, offers
+from ..checks import finite_number
 from ..errors import GridplanInputError
 from ..grid import GridSpec, ValidityGrid
 from ..grid import cache as grid_cache
 from ..grid.progress import build_progress
 from ..grid.validity import build
 from . import search
+from .goals import GoalRefused, GoalTarget, goal_target, query_for
 from .graph import GraphRule, NotReady, SearchGraph
+from .objectives import cell_factors
 from .shared import SharedGrid, shared_grid
 
 HEURISTICS = {"octile": search.OCTILE, "euclidean": search.EUCLIDEAN}
@@ -52,14 +55,16 @@ _EXPANSIONS_PER_POLL = 20_000
 class SearchStats:
     """What one ``solve`` did. ``grid_cost`` is in the paper's units: 10 per orthogonal
     step, 14 per diagonal step (a two-cell jump counts 20 or 28); a segment at any other
-    angle (an any-angle planner's) counts 10 per cell of its Euclidean length.
-    ``validity_time`` is the time the solve spent having cells and moves decided,
-    ``search_time`` the rest of its search."""
+    angle (an any-angle planner's) counts 10 per cell of its Euclidean length. ``cost`` is
+    the returned path's cost under the problem definition's objective (its length when
+    none is set), as ``path.cost(objective)`` gives it. ``validity_time`` is the time the
+    solve spent having cells and moves decided, ``search_time`` the rest of it."""
 
     expanded: int = 0
     generated: int = 0
     path_steps: int = 0
     grid_cost: int = 0
+    cost: float = math.nan  # the objective's cost of the returned path
     validity_time: float = 0.0
     search_time: float = 0.0
 
@@ -92,9 +97,13 @@ class GridPlanner(ob.Planner):
     paper_heuristic: ClassVar[str] = "euclidean"
     # search.SINGLE_STEPS or a search.ExpansionRule; each subclass sets its own.
     expansion_rule: search.ExpansionRule | None
+    # Does the planner optimise objectives other than path length (a cost per cell)?
+    weighs_cells: ClassVar[bool] = True
 
-    # The defaults are each subclass's, which always passes both.
-    def __init__(self, si: ob.SpaceInformation, resolution: float, heuristic: str) -> None:
+    # The defaults are each subclass's, which always passes them.
+    def __init__(
+        self, si: ob.SpaceInformation, resolution: float, heuristic: str, weight: float = 1.0
+    ) -> None:
         # Named after its class; OMPL's setName renames an instance.
         super().__init__(si, type(self).__name__)
         # Validate the grid now, so a bad resolution fails here rather than inside solve().
@@ -108,6 +117,12 @@ class GridPlanner(ob.Planner):
                 f"unknown heuristic {heuristic!r}; use 'octile', 'euclidean' or 'paper'"
             )
         self.heuristic = heuristic
+        self.weight = finite_number(weight, "weight", "use 1 for an optimal search")
+        if self.weight < 1.0:
+            raise GridplanInputError(
+                f"weight {weight!r} is below 1: a weighted search inflates the heuristic by "
+                "its weight (at most that many times the optimal cost); use 1 or more"
+            )
         self.stats = SearchStats()
         self.last_path: np.ndarray | None = None  # (K, 2) waypoints of the last solution
         # (K, 2) centres of the cells its search went through, from the start's to the goal's
@@ -237,14 +252,20 @@ class GridPlanner(ob.Planner):
         validity_timer = _Timer()
         started = time.perf_counter()
         try:
-            start, goal = self._query()
+            start = self._start()
             graph = self._current_graph()
             with validity_timer:
                 if self._builds_whole(graph) and not self._build(graph, ptc):
                     raise _Stop(ob.PlannerStatus.TIMEOUT)
-            start_node, goal_node = self._end_nodes(graph, start, goal, ptc, validity_timer)
-            nodes = self._search(graph, start_node, goal_node, ptc, validity_timer)
-            self._add_solution(graph, nodes, start, goal)
+            cell_cost = self._cell_cost(graph)
+            start_node = self._join(graph, start, True, ptc, validity_timer)
+            if start_node is None:
+                raise _Stop(ob.PlannerStatus.INVALID_START, "the start reaches no free grid cell")
+            target = self._target(graph, ptc, validity_timer)
+            scale = self.weight * (1.0 if cell_cost is None else float(cell_cost.min()))
+            query = query_for(start_node, target, self._heuristic_kind, scale, cell_cost)
+            nodes = self._search(graph, query, ptc, validity_timer)
+            self._add_solution(graph, nodes, start, target.end_of(int(nodes[-1])))
         except _Stop as stop:
             if str(stop):
                 stop.log(f"{self.getName()}: {stop}")
@@ -255,15 +276,8 @@ class GridPlanner(ob.Planner):
             compilation.report(ou.OMPL_INFORM)
         return ob.PlannerStatus.EXACT_SOLUTION
 
-    def _query(self) -> tuple[ob.State, ob.State]:
-        """The start and goal states, both valid and in bounds."""
-        goal = self.getProblemDefinition().getGoal()
-        if not isinstance(goal, ob.GoalState):  # GoalStates has a getState(index) too
-            raise _Stop(
-                ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE,
-                "the goal must be a single goal state",
-                ou.OMPL_ERROR,
-            )
+    def _start(self) -> ob.State:
+        """The start state, valid and in bounds."""
         inputs = self.getPlannerInputStates()
         inputs.restart()
         start = inputs.nextStart()
@@ -271,35 +285,61 @@ class GridPlanner(ob.Planner):
             raise _Stop(
                 ob.PlannerStatus.INVALID_START, "the start state is invalid or out of bounds"
             )
-        si = self.getSpaceInformation()
-        goal_state = goal.getState()
-        if not (si.satisfiesBounds(goal_state) and si.isValid(goal_state)):
-            raise _Stop(ob.PlannerStatus.INVALID_GOAL, "the goal is invalid or out of bounds")
-        return start, goal_state
+        return start
 
-    def _end_nodes(
+    def _cell_cost(self, graph: SearchGraph) -> np.ndarray | None:
+        """The cost factor of each cell under the problem definition's objective (None
+        for path length); a solve for an objective the planner cannot optimise exactly
+        is aborted with a line saying why."""
+        objective = self.getProblemDefinition().getOptimizationObjective()
+        assert self._grid is not None
+        grid, si = self._grid, self.getSpaceInformation()
+        try:
+            factors = cell_factors(objective, lambda: grid.clearances(si, objective))
+        except GridplanInputError as refused:
+            raise _Stop(ob.PlannerStatus.ABORT, str(refused), ou.OMPL_ERROR) from None
+        if factors is not None and not self.weighs_cells:
+            raise _Stop(
+                ob.PlannerStatus.ABORT,
+                f"{self.getName()} optimises path length only (objective "
+                f"{type(objective).__name__}); use ModifiedAStar, GridAStar or JumpAStar",
+                ou.OMPL_ERROR,
+            )
+        return factors
+
+    def _target(
+        self, graph: SearchGraph, ptc: ob.PlannerTerminationCondition, validity_timer: _Timer
+    ) -> GoalTarget:
+        """The problem definition's goal as goal cells (``goals.py``)."""
+        goal = self.getProblemDefinition().getGoal()
+        try:
+            return goal_target(
+                self.getSpaceInformation(),
+                graph,
+                goal,
+                lambda state: self._join(graph, state, False, ptc, validity_timer),
+            )
+        except GoalRefused as refused:
+            log = ou.OMPL_ERROR if refused.status != ob.PlannerStatus.INVALID_GOAL else ou.OMPL_WARN
+            raise _Stop(refused.status, str(refused), log) from None
+
+    def _join(
         self,
         graph: SearchGraph,
-        start: ob.State,
-        goal: ob.State,
+        state: ob.State,
+        towards_cell: bool,
         ptc: ob.PlannerTerminationCondition,
         validity_timer: _Timer,
-    ) -> tuple[int, int]:
-        """The nodes the start leaves from and the goal is reached from."""
-        si = self.getSpaceInformation()
-        cells = []
-        ends = ((start, ob.PlannerStatus.INVALID_START), (goal, ob.PlannerStatus.INVALID_GOAL))
-        for state, invalid in ends:
-            home = graph.spec.cell_of(state[0], state[1])
-            with validity_timer:
-                if home is not None and not graph.make_ready_around(si, home, ptc):
-                    raise _Stop(ob.PlannerStatus.TIMEOUT)
-            cell = self._connect(graph, state, towards_cell=state is start)
-            if cell is None:
-                end = "start" if state is start else "goal"
-                raise _Stop(invalid, f"the {end} reaches no free grid cell")
-            cells.append(graph.node(cell))
-        return cells[0], cells[1]
+    ) -> int | None:
+        """The node of the cell ``state`` joins (``_connect``), its tiles made ready first."""
+        home = graph.spec.cell_of(state[0], state[1])
+        if home is None:
+            return None
+        with validity_timer:
+            if not graph.make_ready_around(self.getSpaceInformation(), home, ptc):
+                raise _Stop(ob.PlannerStatus.TIMEOUT)
+        cell = self._connect(graph, state, towards_cell)
+        return None if cell is None else graph.node(cell)
 
     def _connect(
         self, graph: SearchGraph, state: ob.State, towards_cell: bool
@@ -343,16 +383,14 @@ class GridPlanner(ob.Planner):
     def _search(
         self,
         graph: SearchGraph,
-        start: int,
-        goal: int,
+        query: search.Query,
         ptc: ob.PlannerTerminationCondition,
         validity_timer: _Timer,
     ) -> np.ndarray:
-        """The nodes of the path from ``start`` to ``goal``, polling ``ptc`` as it goes and
-        making ready the tiles the search reaches."""
+        """The nodes of the path from the query's start to a goal node, polling ``ptc`` as
+        it goes and making ready the tiles the search reaches."""
         assert self._grid is not None
         si = self.getSpaceInformation()
-        query = search.Query(start, goal, self._heuristic_kind)
         state = self._grid.borrow_search()
         try:
             outcome = search.RUNNING
@@ -367,7 +405,8 @@ class GridPlanner(ob.Planner):
             self.stats.expanded, self.stats.generated = state.expanded, state.generated
             self._expanded_nodes = state.expanded_nodes()
             if outcome == search.FOUND:
-                return self._ready_solution(graph, state, goal, ptc, validity_timer)
+                reached = int(state.expanded_nodes()[-1])
+                return self._ready_solution(graph, state, reached, ptc, validity_timer)
         finally:
             self._grid.return_search(state)
         if outcome == search.EXHAUSTED:
@@ -398,21 +437,27 @@ class GridPlanner(ob.Planner):
                         raise _Stop(ob.PlannerStatus.TIMEOUT) from None
 
     def _add_solution(
-        self, graph: SearchGraph, nodes: np.ndarray, start: ob.State, goal: ob.State
+        self,
+        graph: SearchGraph,
+        nodes: np.ndarray,
+        start: ob.State,
+        end: tuple[float, float] | None,
     ) -> None:
         """Record the path from the exact start through the cell centres to the exact
-        goal with OMPL, and its statistics."""
+        goal state (``end``; None: the last cell satisfies the goal) with OMPL, and its
+        statistics and cost under the problem definition's objective."""
         si = self.getSpaceInformation()
         self.last_cells = graph.spec.node_centres(nodes)
-        self.last_path = _with_true_ends(
-            si, (start[0], start[1]), self.last_cells, (goal[0], goal[1])
-        )
+        self.last_path = _with_true_ends(si, (start[0], start[1]), self.last_cells, end)
         path = og.PathGeometric(si)
         waypoint = si.allocState()
         for x, y in self.last_path.tolist():
             waypoint[0], waypoint[1] = x, y
             path.append(waypoint)
-        self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
+        pdef = self.getProblemDefinition()
+        objective = pdef.getOptimizationObjective() or ob.PathLengthOptimizationObjective(si)
+        self.stats.cost = path.cost(objective).value()
+        pdef.addSolutionPath(path, False, 0.0, self.getName())
         self.stats.path_steps, self.stats.grid_cost = _grid_steps(nodes, graph.spec.shape[1])
 
 
@@ -424,14 +469,16 @@ def _with_true_ends(
     si: ob.SpaceInformation,
     start: tuple[float, float],
     centres: np.ndarray,
-    goal: tuple[float, float],
+    goal: tuple[float, float] | None,
 ) -> np.ndarray:
-    """The waypoints start, cell centres, goal. The first centre is that of the cell the
-    start was snapped to: it is dropped where it is the start itself, or where the start
-    goes straight to the next waypoint by a valid motion (no detour, no turn back); the
-    last centre likewise for the goal."""
-    waypoints = [np.asarray(start, dtype=float), *centres, np.asarray(goal, dtype=float)]
-    for first in (True, False):
+    """The waypoints start, cell centres, goal (where there is one to go on to). The
+    first centre is that of the cell the start was snapped to: it is dropped where it is
+    the start itself, or where the start goes straight to the next waypoint by a valid
+    motion (no detour, no turn back); the last centre likewise for the goal."""
+    waypoints = [np.asarray(start, dtype=float), *centres]
+    if goal is not None:
+        waypoints.append(np.asarray(goal, dtype=float))
+    for first in (True, False) if goal is not None else (True,):
         # Indices of the end, its cell's centre and the waypoint beyond it.
         end, snapped, beyond = (0, 1, 2) if first else (-1, -2, -3)
         if len(waypoints) < 3:

@@ -29,9 +29,13 @@ class GridAStar(GridPlanner):
     expansion_rule = search.SINGLE_STEPS  # every allowed single move
 
     def __init__(
-        self, si: ob.SpaceInformation, resolution: float = 0.05, heuristic: str = "octile"
+        self,
+        si: ob.SpaceInformation,
+        resolution: float = 0.05,
+        heuristic: str = "octile",
+        weight: float = 1.0,
     ) -> None:
-        super().__init__(si, resolution=resolution, heuristic=heuristic)
+        super().__init__(si, resolution=resolution, heuristic=heuristic, weight=weight)
 
     def graph_rule(self) -> GraphRule:
         """Every valid move between two valid cells."""

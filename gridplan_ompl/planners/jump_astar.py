@@ -12,11 +12,12 @@ from .modified_astar import ModifiedAStar
 
 
 @numba.njit(inline="always")
-def _is_key(node, start, goal, ny, frontier):
+def _is_key(node, query, ny, frontier):
     """Is ``node`` a key cell: on the two-cell lattice through the start, on the frontier
-    or the goal?"""
+    or a goal?"""
+    start = query.start
     on_lattice = (node // ny - start // ny) % 2 == 0 and (node % ny - start % ny) % 2 == 0
-    return on_lattice or frontier[node] != 0 or node == goal
+    return on_lattice or frontier[node] != 0 or search.is_goal(node, query)
 
 
 def two_cell_jumps(current, graph, query, state, offers):
@@ -24,7 +25,6 @@ def two_cell_jumps(current, graph, query, state, offers):
     cell in between (both steps allowed), and the adjacent cell if it is a key cell.
     ``graph.marks`` holds the frontier cells."""
     moves, frontier, ready, offsets, costs, ny = graph
-    start, goal = query.start, query.goal
     count = 0
     for d in range(8):
         if not (moves[current] >> d) & 1:
@@ -36,15 +36,17 @@ def two_cell_jumps(current, graph, query, state, offers):
             far = near + offsets[d]
             if not ready[far]:
                 return -(far + 1)
-            if _is_key(far, start, goal, ny, frontier):
+            if _is_key(far, query, ny, frontier):
                 offers.node[count] = far
                 offers.via[count] = current
-                offers.cost[count] = 2.0 * costs[d]
+                offers.cost[count] = search.move_cost(
+                    current, near, costs[d], query
+                ) + search.move_cost(near, far, costs[d], query)
                 count += 1
-        if _is_key(near, start, goal, ny, frontier):
+        if _is_key(near, query, ny, frontier):
             offers.node[count] = near
             offers.via[count] = current
-            offers.cost[count] = costs[d]
+            offers.cost[count] = search.move_cost(current, near, costs[d], query)
             count += 1
     return count
 

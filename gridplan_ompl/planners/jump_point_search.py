@@ -35,7 +35,7 @@ def _allows(moves, d, node):
 
 
 @numba.njit(inline="always")
-def _jump_straight(node, d, goal, graph):
+def _jump_straight(node, d, query, graph):
     """(jump point, steps) of the straight jump along move d that has just entered
     ``node``, (_NO_JUMP, steps) where it runs into a blocked move, or (_NOT_READY, m)
     where it must read node m, which is not ready."""
@@ -45,7 +45,7 @@ def _jump_straight(node, d, goal, graph):
     while True:
         if not ready[node]:
             return _NOT_READY, node
-        if node == goal or irregular[node]:
+        if irregular[node] or search.is_goal(node, query):
             return node, steps
         behind = node - offsets[d]
         # A side cell is a forced neighbour when the cell behind us cannot step to it.
@@ -68,7 +68,7 @@ def _offer(node, via, cost, count, offers):
 
 
 @numba.njit(inline="always")
-def _offer_jumps(current, e, later, count, goal, graph, offers):
+def _offer_jumps(current, e, later, count, query, graph, offers):
     """Offer the jump points move e from ``current`` leads to; the new offer count, or
     -(m + 1) where the jump must read node m, which is not ready.
 
@@ -87,7 +87,7 @@ def _offer_jumps(current, e, later, count, goal, graph, offers):
         return count
     node = current + offsets[e]
     if e < 4:
-        node, steps = _jump_straight(node, e, goal, graph)
+        node, steps = _jump_straight(node, e, query, graph)
         if node == _NOT_READY:
             return -(steps + 1)
         if node == _NO_JUMP:
@@ -99,16 +99,16 @@ def _offer_jumps(current, e, later, count, goal, graph, offers):
         if not ready[node]:
             return -(node + 1)
         diagonal_cost = steps * costs[e]
-        if node == goal or irregular[node]:
+        if irregular[node] or search.is_goal(node, query):
             return _offer(node, current, diagonal_cost, count, offers)
         end_a, steps_a = _NO_JUMP, 0
         if _allows(moves, part_a, node):
-            end_a, steps_a = _jump_straight(node + offsets[part_a], part_a, goal, graph)
+            end_a, steps_a = _jump_straight(node + offsets[part_a], part_a, query, graph)
             if end_a == _NOT_READY:
                 return -(steps_a + 1)
         end_b, steps_b = _NO_JUMP, 0
         if _allows(moves, part_b, node):
-            end_b, steps_b = _jump_straight(node + offsets[part_b], part_b, goal, graph)
+            end_b, steps_b = _jump_straight(node + offsets[part_b], part_b, query, graph)
             if end_b == _NOT_READY:
                 return -(steps_b + 1)
         # int(): in a pure-Python run numpy's bool + bool is a logical or.
@@ -151,12 +151,11 @@ def jump_successors(current, graph, query, state, offers):
     moves, irregular, ready, offsets, ny = (
         graph.moves, graph.marks, graph.ready, graph.offsets, graph.ny
     )  # fmt: skip
-    goal = query.goal
     count = 0
     back = state.parent[current]
     if back == current or irregular[current]:
         for e in range(8):
-            count = _offer_jumps(current, e, 7 - e, count, goal, graph, offers)
+            count = _offer_jumps(current, e, 7 - e, count, query, graph, offers)
             if count < 0:
                 return count
         return count
@@ -175,7 +174,7 @@ def jump_successors(current, graph, query, state, offers):
                 forced[2 * k + 1] = _DIAGONAL[d, side]
         tries = (d, forced[0], forced[1], forced[2], forced[3])
     for k in range(5):
-        count = _offer_jumps(current, tries[k], 4 - k, count, goal, graph, offers)
+        count = _offer_jumps(current, tries[k], 4 - k, count, query, graph, offers)
         if count < 0:
             return count
     return count
@@ -274,6 +273,8 @@ class JumpPointSearch(ModifiedAStar):
     """
 
     expansion_rule = search.expansion_rule(jump_successors)
+    # Pruning needs every move to cost its length: path length only.
+    weighs_cells = False
 
     def graph_rule(self) -> GraphRule:
         """ModifiedAStar's moves, with the irregular cells marked."""

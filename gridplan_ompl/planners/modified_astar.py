@@ -42,8 +42,9 @@ class ModifiedAStar(GridPlanner):
         resolution: float = 0.05,
         robot_radius: float = 0.0,
         heuristic: str = "octile",
+        weight: float = 1.0,
     ) -> None:
-        super().__init__(si, resolution=resolution, heuristic=heuristic)
+        super().__init__(si, resolution=resolution, heuristic=heuristic, weight=weight)
         self.robot_radius = non_negative_number(robot_radius, "robot_radius (m)")
 
     def graph_rule(self) -> GraphRule:

@@ -49,6 +49,7 @@ from ..compilation import cached_cfunc
 OCTILE = 0
 EUCLIDEAN = 1
 HALF_MANHATTAN = 2
+ZERO = 3
 
 RUNNING = 0
 FOUND = 1
@@ -87,10 +88,28 @@ class Graph(NamedTuple):
     ny: int
 
 
+_NO_NODES = np.zeros(0, dtype=np.int64)
+_NO_CELLS = np.zeros(0, dtype=np.uint8)
+_NO_COSTS = np.zeros(0)
+
+
 class Query(NamedTuple):
+    """What one search looks for and how it weighs it. A node is a goal where it is
+    ``goal`` or marked in ``goal_cells`` (empty: ``goal`` alone). The heuristic is the
+    distance (``heuristic``: OCTILE, EUCLIDEAN, HALF_MANHATTAN, or ZERO for none) to the
+    nearest of ``goal`` and ``goals``, less ``reach``, times ``scale``: the heuristic
+    weight times the least cost factor of a cell, so that it stays admissible on a
+    weighted graph. A move costs its length in cells, times the mean ``cell_cost`` of its
+    two ends where that is given (empty: 1 everywhere)."""
+
     start: int
     goal: int
-    heuristic: int  # OCTILE, EUCLIDEAN or HALF_MANHATTAN, in cells to the goal
+    heuristic: int
+    goals: np.ndarray = _NO_NODES
+    reach: float = 0.0
+    scale: float = 1.0
+    goal_cells: np.ndarray = _NO_CELLS
+    cell_cost: np.ndarray = _NO_COSTS
 
 
 class SearchArrays(NamedTuple):
@@ -241,14 +260,40 @@ class SearchState:
 
 
 @numba.njit(inline="always")
-def _heuristic(node, ny, goal_i, goal_j, kind):
-    di = abs(node // ny - goal_i)
-    dj = abs(node % ny - goal_j)
+def _distance(node, ny, goal, kind):
+    di = abs(node // ny - goal // ny)
+    dj = abs(node % ny - goal % ny)
     if kind == OCTILE:
         return max(di, dj) - min(di, dj) + math.sqrt(2.0) * min(di, dj)
     if kind == EUCLIDEAN:
         return math.sqrt(di * di + dj * dj)
     return (di + dj) / 2.0
+
+
+@numba.njit(inline="always")
+def _heuristic(node, ny, query):
+    """The query's heuristic at ``node`` (see Query)."""
+    if query.heuristic == ZERO:
+        return 0.0
+    nearest = _distance(node, ny, query.goal, query.heuristic)
+    for other in query.goals:
+        nearest = min(nearest, _distance(node, ny, other, query.heuristic))
+    return max(0.0, nearest - query.reach) * query.scale
+
+
+@numba.njit(inline="always")
+def is_goal(node, query):
+    """Does reaching ``node`` end the search?"""
+    return node == query.goal or (len(query.goal_cells) > 0 and query.goal_cells[node] != 0)
+
+
+@numba.njit(inline="always")
+def move_cost(a, b, length, query):
+    """The cost of the move from node a to node b, ``length`` cells long."""
+    cell_cost = query.cell_cost
+    if len(cell_cost) == 0:
+        return length
+    return length * 0.5 * (cell_cost[a] + cell_cost[b])
 
 
 @numba.njit(inline="always")
@@ -324,8 +369,7 @@ def search_kernel(rule, graph, query, search, budget):
     moves, ready, offsets, costs, ny = (
         graph.moves, graph.ready, graph.offsets, graph.costs, graph.ny
     )  # fmt: skip
-    start, goal, kind = query
-    goal_i, goal_j = goal // ny, goal % ny
+    start = query.start
     offers = Offers(
         np.empty(MAX_OFFERS, dtype=np.int64),
         np.empty(MAX_OFFERS, dtype=np.int64),
@@ -344,7 +388,7 @@ def search_kernel(rule, graph, query, search, budget):
         g[_u(start)] = 0.0
         parent[_u(start)] = start
         generated_nodes[0] = start
-        h = _heuristic(start, ny, goal_i, goal_j, kind)
+        h = _heuristic(start, ny, query)
         _put(heap_node, position, key, 0, start, h, h, 0.0)
         size = generations = generated = 1
     outcome = RUNNING
@@ -358,14 +402,16 @@ def search_kernel(rule, graph, query, search, budget):
             outcome = NEEDS
             break
         count = 0
-        if current != goal:
+        reached = is_goal(current, query)
+        if not reached:
             if rule is None:
                 allowed = moves[_u(current)]
                 for d in range(8):
                     if (allowed >> d) & 1:
-                        out_node[_u(count)] = current + offsets[d]
+                        node = current + offsets[d]
+                        out_node[_u(count)] = node
                         out_via[_u(count)] = current
-                        out_cost[_u(count)] = costs[d]
+                        out_cost[_u(count)] = move_cost(current, node, costs[d], query)
                         count += 1
             else:
                 count = rule(current, graph, query, search, offers)
@@ -380,7 +426,7 @@ def search_kernel(rule, graph, query, search, budget):
         closed[_u(current)] = True
         expanded_order[_u(expanded)] = current
         expanded += 1
-        if current == goal:
+        if reached:
             outcome = FOUND
             break
         for k in range(count):
@@ -396,7 +442,7 @@ def search_kernel(rule, graph, query, search, budget):
                 size += 1
                 generated_nodes[_u(generated)] = node
                 generated += 1
-                h = _heuristic(node, ny, goal_i, goal_j, kind)
+                h = _heuristic(node, ny, query)
             else:  # a lower g for a node in the heap: its h is there already
                 h = key[_u(slot), _H]
             _sift_up(heap_node, position, key, slot, node, candidate + h, h, float(-generations))

@@ -31,8 +31,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from ompl import base as ob
 
+from ..batch_validity import clearances
 from ..grid import GridSpec, ValidityGrid
 from .graph import GraphRule, SearchGraph, tile_side
+from .objectives import clearance_needed
 from .search import SearchState
 
 
@@ -47,6 +49,19 @@ class SharedGrid:
     checker: object | None = None
     graphs: dict[GraphRule, SearchGraph] = field(default_factory=dict)
     idle_searches: list[SearchState] = field(default_factory=list)
+    # (exact up to, clearance of every cell centre), once an objective has asked for it
+    _clearances: tuple[float, np.ndarray] | None = None
+
+    def clearances(
+        self, si: ob.SpaceInformation, objective: ob.OptimizationObjective | None
+    ) -> np.ndarray:
+        """The checker's clearance at every cell centre, as exact as ``objective`` needs;
+        asked of the checker once per grid (every cell, whatever a search reaches)."""
+        up_to = clearance_needed(objective)
+        if self._clearances is None or self._clearances[0] < up_to:
+            centres = self.validity.spec.cell_centres().reshape(-1, 2)
+            self._clearances = (up_to, clearances(si, centres, up_to))
+        return self._clearances[1]
 
     def graph(self, rule: GraphRule) -> SearchGraph:
         """The graph of ``rule`` over this grid, made on first use."""

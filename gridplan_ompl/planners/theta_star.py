@@ -211,6 +211,9 @@ class ThetaStar(ModifiedAStar):
     segment's length.
     """
 
+    # Segments at any angle cross cells by any length: path length only.
+    weighs_cells = False
+
     def __init__(
         self,
         si: ob.SpaceInformation,
