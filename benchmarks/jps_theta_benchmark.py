@@ -18,6 +18,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 from planner_benchmark import set_cells
+from references import TcodSearch, tcod_graph
 from timing import best_of_interleaved
 
 from gridplan_ompl import (
@@ -30,8 +31,6 @@ from gridplan_ompl import (
     time_parameterize,
 )
 from gridplan_ompl.grid import GridSpec
-from gridplan_ompl.grid.directions import DIRECTIONS, MOVE_COSTS, node_offsets
-from gridplan_ompl.grid.moves import neighbour
 from gridplan_ompl.planners import search
 from gridplan_ompl.trajectory.inputs import path_points
 
@@ -80,21 +79,24 @@ def solve_run(ss, planner, queries, spec) -> Callable[[], None]:
     return run
 
 
-def kernel_run(planner, queries) -> Callable[[], None]:
-    """Every query through the search kernel alone (with its per-query state and marks)."""
+def kernel_run(si, planner, queries) -> Callable[[], None]:
+    """Every query through the search kernel alone, on search arrays reset between
+    queries as a solve resets them."""
     graph = planner.search_graph()
-    ny = graph.spec.shape[1]
-    offsets = node_offsets(ny)
-    nodes = [(graph.node(start), graph.node(goal)) for start, goal in queries]
+    if not graph.complete:  # a checker without batch queries: solves made ready what they read
+        graph.make_all_ready(si)
+    records = [
+        search.Query(graph.node(start), graph.node(goal), planner._heuristic_kind)
+        for start, goal in queries
+    ]
+    state = search.SearchState(graph.spec.cell_count)
 
     def run():
-        for start, goal in nodes:
-            state = search.SearchState(graph.spec.cell_count)
-            marks = planner.query_marks(graph, start, goal)
-            outcome = search.search_kernel(
-                planner.expansion_rule, graph.move_ok, marks, offsets, MOVE_COSTS, start, goal,
-                ny, planner._heuristic_kind, 10**9, state.arrays,
-            )  # fmt: skip
+        for query in records:
+            state.reset()
+            outcome = search.run_search(
+                planner.expansion_rule, graph.arrays, query, state.arrays, 10**9
+            )
             assert outcome == search.FOUND
 
     return run
@@ -104,14 +106,7 @@ def tcod_runs(accepted: np.ndarray, queries) -> dict[str, Callable[[], None]]:
     """Every query through tcod's legacy A* (corner cutting allowed) and through tcod's
     Pathfinder as A* on our graph (no corner cutting: a diagonal needs both side cells)."""
     cost = accepted.astype(np.int8)
-    graph = tcod.path.CustomGraph(accepted.shape)
-    for di, dj in DIRECTIONS.tolist():
-        if di and dj:
-            sides = neighbour(accepted, di, 0) & neighbour(accepted, 0, dj)
-            graph.add_edge((di, dj), 1414, cost=cost, condition=sides.astype(np.int8))
-        else:
-            graph.add_edge((di, dj), 1000, cost=cost)
-    graph.set_heuristic(cardinal=1000, diagonal=1414)
+    reference = TcodSearch(tcod_graph(accepted))
 
     def legacy():
         for start, goal in queries:
@@ -119,9 +114,7 @@ def tcod_runs(accepted: np.ndarray, queries) -> dict[str, Callable[[], None]]:
 
     def pathfinder():
         for start, goal in queries:
-            finder = tcod.path.Pathfinder(graph)
-            finder.add_root(start)
-            finder.path_to(goal)
+            reference.path(start, goal)
 
     return {
         "tcod.path.AStar (corner cutting)": legacy,
@@ -141,7 +134,7 @@ def compare(title: str, ss, resolution: float, queries, with_tcod: bool = False)
         spec = planner.search_graph().spec
         results[name] = np.array(run_queries(ss, planner, queries, spec))
         runs["solve", name] = solve_run(ss, planner, queries, spec)
-        runs["kernel", name] = kernel_run(planner, queries)
+        runs["kernel", name] = kernel_run(si, planner, queries)
     if with_tcod:
         accepted = planners["ModifiedAStar"].search_graph().accepted
         for label, run in tcod_runs(accepted, queries).items():

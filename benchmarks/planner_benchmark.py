@@ -4,14 +4,17 @@ the cold start of a fresh process.
 
 Run: python benchmarks/planner_benchmark.py   (needs the bench extra: pip install '.[bench]')
 Speed figures are best-of-N on a shared machine, as ratios to a reference measured in the
-same run.
+same run. Grids are built, not loaded from the disk cache (the script sets
+GRIDPLAN_NO_CACHE=1), except in the cold start's line that says so.
 """
 
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -21,7 +24,6 @@ from ompl import util as ou
 from timing import best_of
 
 from gridplan_ompl import GridAStar, JumpAStar, ModifiedAStar, load_robot, make_setup
-from gridplan_ompl.grid.directions import MOVE_COSTS, node_offsets
 from gridplan_ompl.planners import search
 
 PAPER = {  # Table I: (# of nodes, path to goal, cost)
@@ -80,14 +82,15 @@ def warm_queries() -> None:
     ss.solve(30.0)
     graph = planner.search_graph()
     spec = graph.spec
-    ny = spec.shape[1]
     cost = graph.accepted.astype(np.int8)
     rng = np.random.default_rng(5)
     cells = np.argwhere(graph.accepted)
     queries = [
         tuple(map(tuple, cells[rng.choice(len(cells), 2, replace=False)])) for _ in range(20)
     ]
-    offsets = node_offsets(ny)
+    records = [
+        search.Query(graph.node(start), graph.node(goal), search.OCTILE) for start, goal in queries
+    ]
 
     def ours_solve():
         for start, goal in queries:
@@ -104,14 +107,9 @@ def warm_queries() -> None:
 
     def ours_kernel():
         # As a solve does: the search arrays reused, only the last search's entries reset.
-        for start, goal in queries:
+        for query in records:
             state.reset()
-            start_node, goal_node = graph.node(start), graph.node(goal)
-            marks = planner.query_marks(graph, start_node, goal_node)
-            search.search_kernel(
-                planner.expansion_rule, graph.move_ok, marks, offsets, MOVE_COSTS,
-                start_node, goal_node, ny, search.OCTILE, 10**9, state.arrays,
-            )  # fmt: skip
+            search.run_search(planner.expansion_rule, graph.arrays, query, state.arrays, 10**9)
 
     def reference():
         for start, goal in queries:
@@ -185,7 +183,9 @@ def prompt_endings() -> None:
         )
 
     ss = make_setup(scenario="case2")
-    ss.setPlanner(ModifiedAStar(ss.getSpaceInformation(), resolution=0.01))  # 1450 x 910
+    si = ss.getSpaceInformation()
+    ss.setStateValidityChecker(OneByOne(si, ss.getStateValidityChecker()))
+    ss.setPlanner(ModifiedAStar(si, resolution=0.01))  # 1450 x 910
     limit = 0.01
 
     def tiny_limit():
@@ -194,22 +194,36 @@ def prompt_endings() -> None:
 
     t_limit = best_of(3, tiny_limit)
     print(
-        f"\nTime limit {limit * 1e3:.0f} ms on a 1 cm grid (validity grid unfinished): solve "
-        f"returns after {t_limit * 1e3:.1f} ms, {t_limit / limit:.1f}x the limit (best of 3)"
+        f"\nTime limit {limit * 1e3:.0f} ms on a 1 cm grid of a checker without batch queries "
+        f"(validity grid unfinished, decided as the search goes): solve returns after "
+        f"{t_limit * 1e3:.1f} ms, {t_limit / limit:.1f}x the limit (best of 3)"
     )
 
     ss = make_setup(scenario="case3")
-    planner = JumpAStar(ss.getSpaceInformation())
-    ss.setPlanner(planner)
+    si = ss.getSpaceInformation()
+    ss.setPlanner(JumpAStar(si))
+    first = best_of(1, ss.setup)  # the kernels are loaded already: the grid's build
     ss.solve(10.0)
-    first = planner.stats.validity_time
     ss.clear()
-    ss.solve(10.0)
-    again = planner.stats.validity_time
+    ss.setPlanner(JumpAStar(si))
+    again = best_of(1, ss.setup)
     print(
-        f"Validity grid of case3 at 5 cm: {first * 1e3:.0f} ms to build, "
-        f"{again * 1e3:.3f} ms after clear() (cached; {first / max(again, 1e-9):.0f}x less)"
+        f"Validity grid of case3 at 5 cm: {first * 1e3:.0f} ms to build in setup(), "
+        f"{again * 1e3:.3f} ms for a new planner's setup() after clear() (shared; "
+        f"{first / max(again, 1e-9):.0f}x less)"
     )
+
+
+class OneByOne(ob.StateValidityChecker):
+    """Another checker's answers through isValid alone: without batch queries, a planner
+    decides its grid as the search reaches it, within the solve's time limit."""
+
+    def __init__(self, si: ob.SpaceInformation, answers: ob.StateValidityChecker) -> None:
+        super().__init__(si)
+        self.answers = answers
+
+    def isValid(self, state: ob.State) -> bool:
+        return self.answers.isValid(state)
 
 
 COLD = """
@@ -223,22 +237,46 @@ print(ss.solve(10.0), round(time.perf_counter() - started, 3))
 
 
 def cold_start() -> None:
-    times = []
-    for _ in range(3):
-        started = time.perf_counter()
-        run = subprocess.run(
-            [sys.executable, "-c", COLD], capture_output=True, text=True, check=True
+    """Fresh processes solving case2: with the disk cache off (the grid built), and with
+    a cache that the first of them filled (the grid loaded)."""
+    with tempfile.TemporaryDirectory() as cache:
+        environments = {
+            "grid built (GRIDPLAN_NO_CACHE=1)": os.environ,
+            "grid from the disk cache": {
+                **{k: v for k, v in os.environ.items() if k != "GRIDPLAN_NO_CACHE"},
+                "GRIDPLAN_CACHE_DIR": cache,
+            },
+        }
+        subprocess.run(  # fills the cache
+            [sys.executable, "-c", COLD],
+            env=environments["grid from the disk cache"],
+            check=True,
+            capture_output=True,
         )
-        times.append(time.perf_counter() - started)
-        last = run.stdout.strip().splitlines()[-1]
-    print("\nCold: fresh process imports, builds the lab setup and solves case2 with JumpAStar:")
-    print(
-        f"  best wall time {min(times):.2f} s (of {', '.join(f'{t:.2f}' for t in times)}); "
-        f"in-process part of the last run: {last}"
-    )
+        print(
+            "\nCold: fresh process imports, builds the lab setup and solves case2 with JumpAStar:"
+        )
+        for label, environment in environments.items():
+            times = []
+            for _ in range(3):
+                started = time.perf_counter()
+                run = subprocess.run(
+                    [sys.executable, "-c", COLD],
+                    capture_output=True,
+                    text=True,
+                    check=True,
+                    env=environment,
+                )
+                times.append(time.perf_counter() - started)
+                last = run.stdout.strip().splitlines()[-1]
+            print(
+                f"  {label}: best wall time {min(times):.2f} s (of "
+                f"{', '.join(f'{t:.2f}' for t in times)}); in-process part of the last run: {last}"
+            )
 
 
 def main() -> None:
+    os.environ["GRIDPLAN_NO_CACHE"] = "1"
     ou.setLogLevel(ou.LOG_WARN)
     diameter = 2 * load_robot().radius
     print(

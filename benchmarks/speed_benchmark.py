@@ -6,12 +6,14 @@ Run: python benchmarks/speed_benchmark.py [--quick] [--baseline DIR]
 package (e.g. ``git worktree add DIR <commit>``) beside this one, interleaved, in the same
 run: each figure is then "before -> after".
 
-Every figure comes from a fresh process. A first-solve process has already loaded the
-compiled search through a coarse solve of another case, so its first solve is the
-validity grid, the motion checks and the search. Speed figures are the best of several
-repeats on a shared machine; tcod's A* and a process importing only numpy, fcl and ompl
-are measured in the same run beside them, as is OMPL's own overhead per solve (a trivial
-Python planner that spins as long as a grid solve takes).
+Every figure comes from a fresh process, with the disk cache of grids off
+(GRIDPLAN_NO_CACHE=1). A first-solve process has already loaded the compiled search
+through a coarse solve of another case, so its first solve is the validity grid (built
+by setup(), which SimpleSetup's solve calls), the motion checks and the search. Speed
+figures are the best of several repeats on a shared machine; tcod's A* and a process
+importing only numpy, fcl and ompl are measured in the same run beside them, as is
+OMPL's own overhead per solve (a trivial Python planner that spins as long as a grid
+solve takes).
 """
 
 from __future__ import annotations
@@ -105,7 +107,6 @@ from ompl import base as ob
 
 import gridplan_ompl
 from gridplan_ompl import make_setup
-from gridplan_ompl.grid.directions import MOVE_COSTS, node_offsets
 from gridplan_ompl.planners import search
 
 QUERIES = 10
@@ -142,6 +143,42 @@ def best_of(repeats, run, clock=time.perf_counter):
         times.append(clock() - started)
     return min(times) / QUERIES
 
+
+def records_kernel(planner, graph, state, start_node, goal_node):
+    # The kernel reading records (Graph, Query, SearchArrays), since the grid redesign.
+    query = search.Query(start_node, goal_node, search.OCTILE)
+
+    def kernel():
+        for _ in range(QUERIES):
+            state.reset()
+            search.run_search(planner.expansion_rule, graph.arrays, query, state.arrays, 10**9)
+
+    return kernel
+
+
+def arrays_kernel(planner, graph, state, start_node, goal_node):
+    # A baseline checkout from before the records: the kernel takes the arrays one by one.
+    from gridplan_ompl.grid.directions import MOVE_COSTS, node_offsets
+
+    ny = graph.spec.shape[1]
+    offsets = node_offsets(ny)
+
+    def kernel():
+        nonlocal state
+        for _ in range(QUERIES):
+            if hasattr(state, "reset"):
+                state.reset()
+            else:
+                state = search.SearchState(graph.spec.cell_count)
+            marks = planner.query_marks(graph, start_node, goal_node)
+            search.search_kernel(
+                planner.expansion_rule, graph.move_ok, marks, offsets, MOVE_COSTS,
+                start_node, goal_node, ny, search.OCTILE, 10**9, state.arrays,
+            )
+
+    return kernel
+
+
 def solves(ss, condition):
     def run():
         for _ in range(QUERIES):
@@ -157,26 +194,16 @@ def main():
     ss.setPlanner(planner)
     ss.solve(30.0)
     graph = planner.search_graph()
-    ny = graph.spec.shape[1]
-    start = graph.spec.cell_of(*planner.last_path[0])
-    goal = graph.spec.cell_of(*planner.last_path[-1])
+    # The search's own end cells (a path now joins the exact start and goal).
+    cells = getattr(planner, "last_cells", None)
+    cells = planner.last_path if cells is None else cells
+    start = graph.spec.cell_of(*cells[0])
+    goal = graph.spec.cell_of(*cells[-1])
     start_node, goal_node = graph.node(start), graph.node(goal)
     cost = graph.accepted.astype(np.int8)
-    offsets = node_offsets(ny)
     state = search.SearchState(graph.spec.cell_count)
-
-    def kernel():
-        nonlocal state
-        for _ in range(QUERIES):
-            if hasattr(state, "reset"):
-                state.reset()
-            else:
-                state = search.SearchState(graph.spec.cell_count)
-            marks = planner.query_marks(graph, start_node, goal_node)
-            search.search_kernel(
-                planner.expansion_rule, graph.move_ok, marks, offsets, MOVE_COSTS,
-                start_node, goal_node, ny, search.OCTILE, 10**9, state.arrays,
-            )
+    make_kernel = records_kernel if hasattr(search, "Query") else arrays_kernel
+    kernel = make_kernel(planner, graph, state, start_node, goal_node)
 
     def reference():
         for _ in range(QUERIES):
@@ -249,6 +276,7 @@ def child(script: str, *args: str, path: str | None, env: dict | None) -> tuple[
     import time
 
     environment = dict(env or os.environ)
+    environment["GRIDPLAN_NO_CACHE"] = "1"
     if path:
         environment["PYTHONPATH"] = path
     started = time.perf_counter()
@@ -356,10 +384,11 @@ def cold_start(versions: Versions, repeats: int) -> None:
     print(f"\nFresh process, wall time of the whole process, best of {repeats}:")
     print(f"  import numpy, fcl, ompl only:                       {imports:.2f} s")
     print(
-        f"  import gridplan_ompl .. case 2 solved, warm cache:   {joined(warm, '.2f')} s "
+        f"  import gridplan_ompl .. case 2 solved, warm numba cache, grid built: "
+        f"{joined(warm, '.2f')} s "
         f"({joined([w / imports for w in warm], '.1f')}x)"
     )
-    print(f"  the same with an empty numba cache (compiles):      {joined(cold, '.2f')} s")
+    print(f"  the same with an empty numba cache (compiles): {joined(cold, '.2f')} s")
 
 
 def main() -> None:
