@@ -54,8 +54,8 @@ TILES = 4
 TIME_LIMIT = 10.0  # gridplan movingai's default
 PLANNERS = ("ModifiedAStar", "JumpPointSearch")
 QUERIES = 200  # scenario lines a map, at most
-# On the 4096 map tcod and pyastar2d take 1-2 s a query (each resets whole-grid arrays),
-# and tcod finds the optimal lengths of the .scen written for it first.
+# On the 4096 map tcod and pyastar2d take 0.3-2 s a query (both reset whole-grid arrays
+# at every query), and tcod finds the optimal lengths of the .scen written for it first.
 TILED_QUERIES = 50
 QUICK = 10
 PASSES = 3  # warm passes on maps up to PASSES_CELLS cells, one beyond
