@@ -304,6 +304,6 @@ def test_the_clearance_raster_is_the_distance_between_cell_centres():
         expected = np.hypot(i[..., None] - centres[:, 0], j[..., None] - centres[:, 1]).min(axis=-1)
         clearance = _clearance_cells(grid)
         assert clearance.dtype == np.float32 and (clearance <= expected).all()
-        np.testing.assert_allclose(clearance, expected, rtol=1e-7)
+        np.testing.assert_allclose(clearance, expected, rtol=2.5e-7)  # float32, down
     empty = OccupancyGrid(np.zeros((3, 2), dtype=bool), (0.0, 0.0), 1.0, beyond_blocked=False)
     assert np.isinf(_clearance_cells(empty)).all()

@@ -167,17 +167,76 @@ def _clearance_cells(grid: OccupancyGrid) -> np.ndarray:
     """(nx, ny) distance in cells from each cell's centre to the nearest blocked cell's
     centre, cells beyond the grid included (inf where nothing is blocked), as float32
     rounded down (4 bytes a cell; the shortcuts that read it need a lower bound)."""
-    from scipy import ndimage  # here, not at import: it adds 0.1 s to every process
-
     padded = np.pad(grid.blocked, 1, constant_values=grid.beyond_blocked)
     if not padded.any():
         return np.full(grid.shape, np.inf, dtype=np.float32)
-    exact = ndimage.distance_transform_edt(~padded)[1:-1, 1:-1]
-    # Contiguous, as the grid: one compiled signature serves every grid.
-    clearance = np.ascontiguousarray(exact, dtype=np.float32)
-    above = clearance > exact
-    clearance[above] = np.nextafter(clearance[above], np.float32(0))
-    return clearance
+    return _distance_transform(padded)
+
+
+# Squared distances stand for "no blocked cell" with this: far above any on a grid.
+_FAR = 1e20
+
+
+@numba.njit(cache=True)
+def _distance_transform(padded):
+    """The exact Euclidean distance transform of ``padded`` (True: blocked) inside its
+    one-cell border, by Felzenszwalb and Huttenlocher's separable lower envelope of
+    parabolas ("Distance transforms of sampled functions", 2012): columns first, into
+    int32 squared distances, then rows, written as float32 rounded down. About 9 bytes a
+    cell, where scipy's transform takes some 40."""
+    nx, ny = padded.shape
+    squared = np.empty((nx, ny), dtype=np.int32)
+    column = np.empty(nx)
+    out_column = np.empty(nx)
+    hull = np.empty(max(nx, ny), dtype=np.int64)
+    bounds = np.empty(max(nx, ny) + 1)
+    for j in range(ny):
+        for i in range(nx):
+            column[i] = 0.0 if padded[i, j] else _FAR
+        _envelope(column, nx, out_column, hull, bounds)
+        for i in range(nx):
+            value = out_column[i]
+            squared[i, j] = 2**31 - 1 if value >= _FAR else np.int32(value)
+    out = np.empty((nx - 2, ny - 2), dtype=np.float32)
+    row = np.empty(ny)
+    out_row = np.empty(ny)
+    for i in range(1, nx - 1):
+        for j in range(ny):
+            row[j] = _FAR if squared[i, j] == 2**31 - 1 else float(squared[i, j])
+        _envelope(row, ny, out_row, hull, bounds)
+        for j in range(1, ny - 1):
+            exact = math.sqrt(out_row[j])
+            value = np.float32(exact)
+            if value > exact:
+                value = np.nextafter(value, np.float32(0.0))
+            out[i - 1, j - 1] = value
+    return out
+
+
+@numba.njit(cache=True)
+def _envelope(f, n, d, hull, bounds):
+    """d[q] = min over p of (q - p)^2 + f[p], for q < n (f >= 0, _FAR for none)."""
+    k = 0
+    hull[0] = 0
+    bounds[0] = -np.inf
+    bounds[1] = np.inf
+    for q in range(1, n):
+        p = hull[k]
+        s = ((f[q] + q * q) - (f[p] + p * p)) / (2.0 * (q - p))
+        while s <= bounds[k]:
+            k -= 1
+            p = hull[k]
+            s = ((f[q] + q * q) - (f[p] + p * p)) / (2.0 * (q - p))
+        k += 1
+        hull[k] = q
+        bounds[k] = s
+        bounds[k + 1] = np.inf
+    k = 0
+    for q in range(n):
+        while bounds[k + 1] < q:
+            k += 1
+        p = hull[k]
+        d[q] = (q - p) * (q - p) + f[p]
 
 
 @numba.njit(cache=True)

@@ -157,11 +157,12 @@ class SearchGraph:
         accepted = self.accepted.reshape(-1)
         with_moves = grown(rectangle, self._moves_reach, shape)
         accept_cells(validity.cells, nx, ny, grown(with_moves, 1, shape), self._footprint, accepted)
-        nodes, directions = moves_to_decide(
-            accepted, validity.decided, nx, ny, with_moves, self.rule.moves
-        )
-        if not decide_motions(si, validity, nodes, directions, should_stop):
-            return False
+        if not validity.complete:
+            nodes, directions = moves_to_decide(
+                accepted, validity.decided, nx, ny, with_moves, self.rule.moves
+            )
+            if not decide_motions(si, validity, nodes, directions, should_stop):
+                return False
         allow_moves(
             accepted, validity.motions, nx, ny, with_moves, self.rule.moves, self.arrays.moves
         )

@@ -200,12 +200,17 @@ def irregular_cells(graph, accepted, nx, rectangle):
                 plain = cells_allow(accepted, nx, ny, a, b, d, DIRECTIONS, NO_CORNER_CUTTING)
                 if plain != ((moves[n] >> d) & 1 == 1):
                     odd[a - a0, b - b0] = True
+    # Within _RULE_REACH along j, then along i: the square around each cell.
+    along_j = np.zeros_like(odd)
+    for a in range(a1 - a0):
+        for b in range(b1 - b0):
+            if odd[a, b]:
+                along_j[a, max(0, b - _RULE_REACH) : b + _RULE_REACH + 1] = True
     for i in range(i0, i1):
         for j in range(j0, j1):
             near = False
             for a in range(max(a0, i - _RULE_REACH), min(a1, i + _RULE_REACH + 1)):
-                for b in range(max(b0, j - _RULE_REACH), min(b1, j + _RULE_REACH + 1)):
-                    near |= odd[a - a0, b - b0]
+                near |= along_j[a - a0, j - b0]
             graph.marks[i * ny + j] = near
 
 
