@@ -5,11 +5,6 @@ sources, in the user's cache folder where the install is read-only, or in
 ``NUMBA_CACHE_DIR`` when that is set. Only a process that finds no cached copy compiles,
 which takes seconds; ``report`` says so once in OMPL's log, however many planners of the
 process compile kernels of their own afterwards.
-
-The kernels are compiled by calling numba on the defined function (``f = numba.njit()(f)``)
-rather than by decorating it: mutmut mutates only undecorated functions. The mutation run
-sets NUMBA_DISABLE_JIT (tests/conftest.py), so the kernels, their mutants among them, run
-as Python.
 """
 
 from __future__ import annotations

@@ -1,5 +1,6 @@
 """tools/mutation_score.py: the score less the equivalent mutants, and the checks that keep
-the list of equivalent mutants honest; the list in pyproject.toml is well formed.
+the list of equivalent mutants honest; the list (tools/equivalent_mutants.toml) is well
+formed.
 tools/mutation_credit.py: the collision model's build is credited to the tests that query
 or build a model."""
 
@@ -58,8 +59,7 @@ def test_only_the_named_modules_are_scored():
 
 
 def test_each_listed_equivalent_mutant_names_a_mutant_and_says_why():
-    config = tomllib.loads((ROOT / "pyproject.toml").read_text())
-    listed = config["tool"]["gridplan"]["equivalent-mutants"]
+    listed = tomllib.loads(mutation_score.LISTED.read_text())["equivalent-mutants"]
     assert listed
     for name, why in listed.items():
         assert re.fullmatch(r"gridplan_ompl(\.\w+)+\.x\S+__mutmut_\d+", name), name

@@ -1,7 +1,7 @@
 """The mutation score of the last ``mutmut run``, less the mutants listed as equivalent.
 
-The equivalent mutants are in pyproject.toml, ``[tool.gridplan.equivalent-mutants]``, as
-``"mutant name" = "why it cannot change behaviour"``. Run after ``mutmut run`` from the
+The equivalent mutants are listed in tools/equivalent_mutants.toml, as ``"mutant name" =
+"why it cannot change behaviour"``. Run after ``mutmut run`` from the
 repository root: ``python tools/mutation_score.py [MODULE ...]``, the modules (dotted
 prefixes such as ``gridplan_ompl.grid``) the run covered, all by default. Prints the
 score per module and in all; exits 1 when a survivor is neither killed nor listed, or a
@@ -16,12 +16,13 @@ import tomllib
 from collections import Counter
 from pathlib import Path
 
+LISTED = Path(__file__).with_name("equivalent_mutants.toml")
 # A mutant that crashes the test process (segfault) or hangs it (timeout) is detected too.
 KILLED = {"killed", "timeout", "segfault", "caught by type check"}
 
 
 def main(modules: list[str]) -> int:
-    config = tomllib.loads(Path("pyproject.toml").read_text())
+    listed = tomllib.loads(LISTED.read_text())["equivalent-mutants"]
     listing = subprocess.run(
         ["mutmut", "results", "--all", "true"], capture_output=True, text=True, check=True
     ).stdout
@@ -31,7 +32,7 @@ def main(modules: list[str]) -> int:
             line.strip().rsplit(": ", 1) for line in listing.splitlines() if "__mutmut_" in line
         )
     }
-    lines, failed = report(status, config["tool"]["gridplan"]["equivalent-mutants"], modules)
+    lines, failed = report(status, listed, modules)
     print("\n".join(lines))
     return 1 if failed else 0
 

@@ -239,6 +239,7 @@ def _indexed(
     )
 
 
+@numba.njit(cache=True)
 def _segment_distance2(ax, ay, bx, by, x, y):
     ex, ey = bx - ax, by - ay
     dx, dy = x - ax, y - ay
@@ -250,10 +251,8 @@ def _segment_distance2(ax, ay, bx, by, x, y):
     return qx * qx + qy * qy
 
 
-# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
-_segment_distance2 = numba.njit(cache=True)(_segment_distance2)
 
-
+@numba.njit(cache=True)
 def _nearest2(vertices, counts, boxes, bucket_start, bucket_items, bucket, x, y, cap2, stop2):
     """Least squared distance from (x, y) to the polygons of ``bucket``, at most ``cap2``;
     returns as soon as one is nearer than ``stop2``."""
@@ -287,9 +286,8 @@ def _nearest2(vertices, counts, boxes, bucket_start, bucket_items, bucket, x, y,
     return best2
 
 
-_nearest2 = numba.njit(cache=True)(_nearest2)
 
-
+@numba.njit(cache=True)
 def _surface_radii(
     points, radius, tolerance, outer_vertices, outer_counts, outer_boxes, outer_start,
     outer_items, inner_vertices, inner_counts, inner_boxes, inner_start, inner_items,
@@ -323,8 +321,6 @@ def _surface_radii(
         out[k] = -math.inf if inner2 < touch2 else math.nan
     return out
 
-
-_surface_radii = numba.njit(cache=True)(_surface_radii)
 
 
 def surface_radii(

@@ -40,6 +40,7 @@ class SectionRaster:
         )  # fmt: skip
 
 
+@numba.njit(cache=True)
 def _exclude_inside(points, radii, inside, origin, spacing):
     rows, columns = inside.shape
     for k in range(len(points)):
@@ -53,9 +54,6 @@ def _exclude_inside(points, radii, inside, origin, spacing):
         if inside[j, i]:
             radii[k] = -math.inf
 
-
-# Compiled by a call, not a decorator, so that mutmut mutates it (see compilation.py).
-_exclude_inside = numba.njit(cache=True)(_exclude_inside)
 
 
 def build_section_raster(
