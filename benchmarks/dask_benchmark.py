@@ -18,7 +18,6 @@ On a 2-core machine shared with other work, two workers have two cores at best.
 
 from __future__ import annotations
 
-import functools
 import os
 import subprocess
 import sys
@@ -79,13 +78,13 @@ def movingai_in_python(cluster: Cluster) -> None:
     for name in ("arena", "den312d"):
         world = load_movingai_map(MAPS / f"{name}.map")
         queries = load_movingai_queries(MAPS / f"{name}.map.scen")
-        load = functools.partial(load_movingai_map, MAPS / f"{name}.map")
+        map_file = (MAPS / f"{name}.map").resolve()
         best = best_of_interleaved(
             REPEATS,
             {
                 "local": lambda w=world, q=queries: solve_queries(w, q, "ModifiedAStar", 30.0),
-                "cluster": lambda q=queries, load=load: solve_queries_on(
-                    cluster, load, q, "ModifiedAStar", 30.0
+                "cluster": lambda q=queries, m=map_file: solve_queries_on(
+                    cluster, m, q, "ModifiedAStar", 30.0
                 ),
             },
         )

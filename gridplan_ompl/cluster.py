@@ -4,14 +4,19 @@ or an existing cluster, through its scheduler.
 Dask is an optional extra, imported only once a cluster is asked for: the default
 in-process runs never load it. A task is a module-level function and arguments that
 pickle (file paths, names, numbers: never OMPL objects); each worker imports this package
-and builds its own OMPL objects. A task that raises, or whose worker dies, ends the run
-with a one-line GridplanTaskError naming it. Leaving ``dask_client`` in any way (an error,
-Ctrl-C) cancels the tasks still to run and shuts a LocalCluster down with its processes.
+and builds its own OMPL objects. A worker that dies costs the task it was running: its
+nanny starts a new worker, and Dask runs the task again, up to its scheduler's
+``allowed-failures`` times (ALLOWED_FAILURES on a LocalCluster). A task that raises, or
+that has lost that many workers and one more, is reported once the others have ended, as
+a one-line GridplanTaskError naming it; a lost scheduler ends the run at once, with one
+too. Leaving ``dask_client`` in any way (an error, Ctrl-C) cancels the tasks still to run
+and shuts a LocalCluster down with its processes.
 """
 
 from __future__ import annotations
 
 import contextlib
+import itertools
 import logging
 import os
 import signal
@@ -31,6 +36,9 @@ if TYPE_CHECKING:
 
 # Seconds to wait for an existing scheduler to answer: a wrong address fails fast.
 CONNECT_TIMEOUT = 5.0
+# How often a task on a LocalCluster may lose its worker and still be run again (Dask's
+# distributed.scheduler.allowed-failures, and its default): the next loss reports it.
+ALLOWED_FAILURES = 3
 
 
 @dataclass(frozen=True)
@@ -74,35 +82,58 @@ def dask_client(cluster: Cluster) -> Iterator[Client]:
         raise GridplanInputError(
             "running on Dask needs the dask extra: pip install 'gridplan-ompl[dask]'"
         ) from None
-    with contextlib.ExitStack() as stack:
-        if cluster.scheduler is not None:
-            client = _connect(distributed, cluster.scheduler)
-        else:
-            local = stack.enter_context(
-                distributed.LocalCluster(
-                    n_workers=cluster.workers,
-                    # One task per process: OMPL and numba want a process of their own,
-                    # and a planner's times must not share one with another task.
-                    threads_per_worker=1,
-                    processes=True,
-                    host="127.0.0.1",  # this machine's own cluster listens on loopback only
-                    dashboard_address=None,
-                    # Failures are reported as one line; Dask's own log would repeat them.
-                    silence_logs=logging.CRITICAL,
-                    scheduler_kwargs={
-                        # A worker that dies fails its task at once, rather than being
-                        # retried (a task that crashes its worker would crash them all).
-                        "allowed_failures": 0,
-                        # The scheduler's HTTP routes (health, metrics) on any free port,
-                        # not on the dashboard's 8787 that another cluster may hold.
-                        "dashboard_address": "127.0.0.1:0",
-                    },
-                    preload=[__name__],  # dask_setup and dask_teardown below
-                )
-            )
-            client = distributed.Client(local, set_as_default=False)
-        stack.callback(client.close)
-        yield client
+    # Failures are reported as one line; Dask would log them with their tracebacks (its
+    # client through a logger of its own).
+    handlers = [
+        handler
+        for name in ("distributed", "distributed.client")
+        for handler in logging.getLogger(name).handlers
+    ]
+    levels = [handler.level for handler in handlers]
+    lost = False
+    try:
+        for handler in handlers:
+            handler.setLevel(logging.CRITICAL)
+        with contextlib.ExitStack() as stack:
+            if cluster.scheduler is not None:
+                client = _connect(distributed, cluster.scheduler)
+            else:
+                local = stack.enter_context(_local_cluster(cluster))
+                client = distributed.Client(local, set_as_default=False)
+            stack.callback(client.close)
+            try:
+                yield client
+            finally:
+                # A client that lost its scheduler goes on trying to reconnect, and logs
+                # that it stopped once it is closed: Dask's logs stay quiet then.
+                lost = client.status != "running"
+    finally:
+        if not lost:
+            for handler, level in zip(handlers, levels, strict=True):
+                handler.setLevel(level)
+
+
+def _local_cluster(cluster: Cluster) -> Any:
+    """A LocalCluster of ``cluster.workers`` processes on this machine."""
+    import distributed
+
+    return distributed.LocalCluster(
+        n_workers=cluster.workers,
+        # One task per process: OMPL and numba want a process of their own, and a
+        # planner's times must not share one with another task.
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",  # this machine's own cluster listens on loopback only
+        dashboard_address=None,
+        silence_logs=logging.CRITICAL,  # its scheduler's and nannies' logs, as above
+        scheduler_kwargs={
+            "allowed_failures": ALLOWED_FAILURES,
+            # The scheduler's HTTP routes (health, metrics) on any free port, not on the
+            # dashboard's 8787 that another cluster may hold.
+            "dashboard_address": "127.0.0.1:0",
+        },
+        preload=[__name__],  # dask_setup and dask_teardown below
+    )
 
 
 def _connect(distributed: Any, address: str) -> Client:
@@ -129,41 +160,80 @@ def run_tasks(
     on_result: Callable[[int, Any], None] | None = None,
 ) -> list[Any]:
     """Every task's result, in the order of ``tasks``; ``on_result(index, result)`` is
-    called as each arrives. The first failure raises GridplanTaskError and cancels the rest
-    (a task already running on an existing cluster's worker runs to its end there)."""
+    called as each arrives.
+
+    Tasks are handed to the cluster only as it has threads free for them, so that a
+    worker holds just the task it runs: when it dies, that task alone counts the loss
+    (Dask's allowed-failures counts every task the dead worker held). A failed task (it
+    raised, or lost too many workers) does not stop the others: once they have ended,
+    GridplanTaskError names it, and how many others failed. A lost scheduler raises
+    GridplanTaskError at once. Leaving early cancels the tasks still to run (one already
+    running on an existing cluster's worker runs to its end there).
+    """
     from distributed import as_completed
 
     run = uuid.uuid4().hex[:8]
     log_level = ou.getLogLevel()  # the workers log what this process would
-    futures = [
-        client.submit(
-            _call, task.function, task.args, log_level, key=f"{task.label} ({run}:{i})", pure=False
-        )
-        for i, task in enumerate(tasks)
-    ]
-    position = {future.key: i for i, future in enumerate(futures)}
+    waiting = iter(enumerate(tasks))
+    position: dict[Any, int] = {}  # a future's key: its task's index
+    futures: list[Future] = []
+    running = as_completed(loop=client.loop)
+
+    def submit(count: int) -> None:
+        for i, task in itertools.islice(waiting, count):
+            future = client.submit(
+                _call, task.function, task.args, log_level, key=f"{task.label} ({run}:{i})",
+                pure=False,
+            )  # fmt: skip
+            position[future.key] = i
+            futures.append(future)
+            running.add(future)
+
     results: list[Any] = [None] * len(tasks)
+    failures: list[tuple[str, str]] = []  # label, why
     try:
-        for future in as_completed(futures, loop=client.loop):
+        submit(worker_slots(client))
+        for future in running:
             index = position[future.key]
-            if future.status != "finished":
-                raise GridplanTaskError(f"task {tasks[index].label!r} failed: {_why(future)}")
-            results[index] = future.result()
-            if on_result is not None:
-                on_result(index, results[index])
+            if future.status == "finished":
+                results[index] = future.result()
+                if on_result is not None:
+                    on_result(index, results[index])
+            else:
+                failures.append((tasks[index].label, _why(client, future)))
+            submit(worker_slots(client) - running.count())
     finally:
         client.cancel(futures)
+    if failures:
+        (label, why), others = failures[0], [repr(label) for label, _ in failures[1:]]
+        more = f" ({len(others)} more failed: {', '.join(others)})" if others else ""
+        raise GridplanTaskError(f"task {label!r} failed: {why}{more}")
     return results
 
 
-def _why(future: Future) -> str:
+def _why(client: Client, future: Future) -> str:
+    """Why ``future`` did not finish; GridplanTaskError if its scheduler was lost."""
     from distributed import KilledWorker
+    from distributed.client import FutureCancelledError
 
     if future.status == "cancelled":
-        return "the cluster cancelled it (its scheduler restarted or lost it)"
+        try:
+            future.result()
+        except FutureCancelledError as cancelled:
+            if cancelled.reason == "scheduler-connection-lost":
+                raise GridplanTaskError(
+                    f"lost the connection to the Dask scheduler at {client.scheduler.address} "
+                    "while the tasks ran"
+                ) from None
+            return f"the cluster cancelled it ({cancelled.reason})"
+        return "the cluster cancelled it"
     error = future.exception()
     if isinstance(error, KilledWorker):
-        return f"its worker {error.last_worker.address} died while running it"
+        return (
+            f"the worker running it died on each of its {error.allowed_failures + 1} attempts "
+            f"(Dask's allowed-failures is {error.allowed_failures}; the last was "
+            f"{error.last_worker.address})"
+        )
     return str(error)
 
 

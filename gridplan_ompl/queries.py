@@ -2,16 +2,20 @@
 
 ``gridplan plan`` solves one query and ``gridplan movingai`` a whole scenario file this
 way: one SimpleSetup and one planner for the world (a grid planner builds its search
-graph on the first query and keeps it), each query solved under its own time limit. On a
-Dask cluster the queries are split into contiguous chunks, each solved so by one worker.
+graph on the first query and keeps it), each query solved under its own time limit. The
+queries are solved in contiguous chunks of CHUNK_QUERIES, each reported as it is done (a
+resumable run keeps it); on a Dask cluster each chunk is a task, and a worker keeps its
+solver for the next chunk of the same run.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -25,10 +29,14 @@ from .planners import GridPlanner
 from .problem import make_setup, on_floor
 from .robot import Robot, load_robot
 from .trajectory.inputs import path_points
-from .world import MovingAIQuery, OccupancyWorld, World
+from .world import MovingAIQuery, OccupancyWorld, World, load_movingai_map
 
 if TYPE_CHECKING:
     from .cluster import Cluster
+
+# Queries per chunk: what a lost worker or an interrupted run costs at most (per worker),
+# against a task's round trip on a cluster (5 to 12 ms).
+CHUNK_QUERIES = 20
 
 
 @dataclass(frozen=True)
@@ -117,50 +125,94 @@ class QuerySolver:
         return path
 
 
+# ``on_chunk(first, results)``: the results of ``queries[first : first + len(results)]``.
+ChunkEvent = Callable[[int, list["QueryResult"]], None]
+
+
 def solve_queries(
-    world: OccupancyWorld, queries: Sequence[MovingAIQuery], planner: str, time_limit: float
+    world: OccupancyWorld,
+    queries: Sequence[MovingAIQuery],
+    planner: str,
+    time_limit: float,
+    on_chunk: ChunkEvent | None = None,
 ) -> list[QueryResult]:
-    """Each query solved in turn on the map's own cells with one planner."""
+    """Each query solved in turn on the map's own cells with one planner;
+    ``on_chunk(first, results)`` after each chunk of CHUNK_QUERIES of them."""
     first = queries[0]
     solver = QuerySolver(
         world, load_robot(), planner, world.resolution, time_limit, first.start, first.goal
     )
-    return [solver.solve(query.start, query.goal) for query in queries]
+    results: list[QueryResult] = []
+    for start, chunk in _chunks(queries):
+        solved = [solver.solve(query.start, query.goal) for query in chunk]
+        if on_chunk is not None:
+            on_chunk(start, solved)
+        results += solved
+    return results
 
 
 def solve_queries_on(
     cluster: Cluster,
-    load_world: Callable[[], OccupancyWorld],
+    map_file: Path,
     queries: Sequence[MovingAIQuery],
     planner: str,
     time_limit: float,
+    on_chunk: ChunkEvent | None = None,
 ) -> list[QueryResult]:
-    """``solve_queries`` on a Dask cluster: the queries in as many contiguous chunks as the
-    cluster runs tasks at once, each chunk on one worker, which loads the world with
-    ``load_world()`` (a callable that pickles: ``functools.partial(load_movingai_map,
-    path)``) and builds its search graph once. The results come back in the queries' order.
-    """
-    from .cluster import Task, dask_client, run_tasks, worker_slots
+    """``solve_queries`` on a Dask cluster, each chunk a task; a worker loads the MovingAI
+    map ``map_file`` (an absolute path) and builds its solver once for all the chunks of
+    this call that it solves. The results come back in the queries' order."""
+    from .cluster import Task, dask_client, run_tasks
 
+    chunks = _chunks(queries)
+    tasks = [
+        Task(
+            f"queries on lines {chunk[0].line}-{chunk[-1].line}",
+            _solve_chunk,
+            (map_file, chunk, planner, time_limit, queries[0]),
+        )
+        for _, chunk in chunks
+    ]
     with dask_client(cluster) as client:
-        chunks = np.array_split(np.arange(len(queries)), min(worker_slots(client), len(queries)))
-        tasks = [
-            Task(
-                f"queries {chunk[0] + 1}-{chunk[-1] + 1} of {len(queries)}",
-                _solve_loaded,
-                (load_world, queries[chunk[0] : chunk[-1] + 1], planner, time_limit),
-            )
-            for chunk in chunks
-        ]
-        solved = run_tasks(client, tasks)
+
+        def arrived(index: int, results: list[QueryResult]) -> None:
+            if on_chunk is not None:
+                on_chunk(chunks[index][0], results)
+
+        solved = run_tasks(client, tasks, arrived)
+        client.run(_forget_solver)
     return [result for chunk in solved for result in chunk]
 
 
-def _solve_loaded(
-    load_world: Callable[[], OccupancyWorld],
+def _chunks(queries: Sequence[MovingAIQuery]) -> list[tuple[int, Sequence[MovingAIQuery]]]:
+    """The queries in contiguous chunks of CHUNK_QUERIES, each with its first one's index."""
+    return [
+        (start, queries[start : start + CHUNK_QUERIES])
+        for start in range(0, len(queries), CHUNK_QUERIES)
+    ]
+
+
+def _solve_chunk(
+    map_file: Path,
     queries: Sequence[MovingAIQuery],
     planner: str,
     time_limit: float,
+    first: MovingAIQuery,
 ) -> list[QueryResult]:
-    """One chunk, on its worker."""
-    return solve_queries(load_world(), queries, planner, time_limit)
+    """One chunk, on its worker, with the solver of the run whose first query is ``first``."""
+    solver = _solver(map_file, planner, time_limit, first.start, first.goal)
+    return [solver.solve(query.start, query.goal) for query in queries]
+
+
+@functools.lru_cache(maxsize=1)
+def _solver(
+    map_file: Path, planner: str, time_limit: float, start: Point, goal: Point
+) -> QuerySolver:
+    world = load_movingai_map(map_file)
+    return QuerySolver(world, load_robot(), planner, world.resolution, time_limit, start, goal)
+
+
+def _forget_solver() -> None:
+    """On each worker after a run: OMPL objects still alive when a worker exits would print
+    nanobind's page of leaked objects."""
+    _solver.cache_clear()

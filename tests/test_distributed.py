@@ -6,7 +6,6 @@ started as ``--workers 2`` starts it, serves the module through its scheduler's 
 from __future__ import annotations
 
 import contextlib
-import functools
 import os
 import re
 import signal
@@ -136,8 +135,7 @@ def test_movingai_queries_on_the_cluster_find_what_one_process_finds(scheduler):
     map_file = MOVINGAI / "arena.map"
     queries = load_movingai_queries(MOVINGAI / "arena.map.scen")
     local = solve_queries(load_movingai_map(map_file), queries, "ModifiedAStar", 10.0)
-    load = functools.partial(load_movingai_map, map_file)
-    remote = solve_queries_on(scheduler, load, queries, "ModifiedAStar", 10.0)
+    remote = solve_queries_on(scheduler, map_file, queries, "ModifiedAStar", 10.0)
     assert len(remote) == len(local) == len(queries)
     for mine, theirs in zip(remote, local, strict=True):
         assert (mine.status, mine.solved, mine.expanded) == (
@@ -200,9 +198,9 @@ def test_a_worker_that_dies_mid_task_fails_the_study_and_writes_nothing(
 def test_a_cluster_run_leaves_no_process_of_its_own(scheduler):
     before = _children()
     queries = load_movingai_queries(MOVINGAI / "arena.map.scen")[:4]
-    load = functools.partial(load_movingai_map, MOVINGAI / "arena.map")
-    assert len(solve_queries_on(scheduler, load, queries, "ModifiedAStar", 10.0)) == 4
-    assert len(solve_queries_on(Cluster(workers=1), load, queries, "ModifiedAStar", 10.0)) == 4
+    map_file = MOVINGAI / "arena.map"
+    assert len(solve_queries_on(scheduler, map_file, queries, "ModifiedAStar", 10.0)) == 4
+    assert len(solve_queries_on(Cluster(workers=1), map_file, queries, "ModifiedAStar", 10.0)) == 4
     assert _children() == before
 
 

@@ -105,6 +105,17 @@ class RunRecorder:
         experiment.planners = planners
 
 
+def merged_recorder(parts: list[RunRecorder]) -> RunRecorder:
+    """One recorder of the planners recorded by ``parts`` (in their order)."""
+    merged = RunRecorder()
+    for part in parts:
+        merged.runs |= part.runs
+        merged.paths |= part.paths
+        merged.grid_paths |= part.grid_paths
+        merged.expanded_cells |= part.expanded_cells
+    return merged
+
+
 def run_benchmark(
     benchmark: ot.Benchmark,
     request: ot.Request,

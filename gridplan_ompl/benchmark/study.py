@@ -2,9 +2,13 @@
 
 Each case is one experiment with every planner on the study's grid and, when grid
 planners take part, a second one with them on the paper's grid (for Table I). The
-experiments run in this process, or on a Dask cluster (distributed.py). Everything is
-written into a staging folder beside the destination and moved into place only once
-complete, so an interrupted or failed study never leaves files that look finished.
+experiments run in this process, or on a Dask cluster (distributed.py), as tasks that each
+bring back a Part: some of an experiment's planners, their log and their recorder. Each
+part is kept in the study's staging folder (``OUT/.NAME.partial``, with the study's
+configuration) as it arrives, so that an interrupted or failed study can be resumed,
+running only the missing parts. The outputs are written into another staging folder
+beside the destination and moved into place only once complete, so an interrupted or
+failed study never leaves files that look finished.
 """
 
 from __future__ import annotations
@@ -12,7 +16,9 @@ from __future__ import annotations
 import contextlib
 import functools
 import io
+import itertools
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -28,7 +34,13 @@ from ..grid import GridSpec
 from ..problem import make_setup
 from ..resources import default_world_file
 from ..robot import Robot, load_robot
-from ..staging import staged_folder
+from ..staging import (
+    check_destination,
+    digest,
+    resumable,
+    staged_folder,
+    unfinished_run_folder,
+)
 from ..world import (
     Scenario,
     World,
@@ -36,13 +48,15 @@ from ..world import (
     load_scenarios,
     load_world,
     scenarios_beside,
+    world_digest,
 )
-from .distributed import run_experiments
+from .distributed import run_on_cluster
 from .figures import write_figures
 from .interrupts import DeferredInterrupt
+from .logs import merge_logs
 from .paper import PAPER_PLANNERS, paper_resolution
 from .planners import PLANNER_FACTORIES, make_planner
-from .recorder import ExecutedRun, PlannerEvent, RunRecorder, run_benchmark
+from .recorder import ExecutedRun, PlannerEvent, RunRecorder, merged_recorder, run_benchmark
 from .table import write_table
 
 if TYPE_CHECKING:
@@ -65,6 +79,9 @@ class StudyConfig:
     (``default_resolution``: 5 cm on a mesh, a map's cell size), and ``name`` None the
     world's name. ``simulate`` drives every solved run's trajectory in MuJoCo with the
     tracking controller and records how far the robot strayed and what it touched.
+    ``resume`` continues the unfinished study of these options in ``out / .NAME.partial``
+    (see run_study); ``force`` replaces an existing study folder and, without ``resume``,
+    deletes an unfinished study's staging folder.
     """
 
     name: str | None = None
@@ -80,15 +97,21 @@ class StudyConfig:
     scenarios: Path | None = None
     allow_unknown: bool = False
     simulate: bool = False
+    resume: bool = False
 
 
 @dataclass
 class StudyResult:
+    """The study's files, and how many of its tasks an earlier run had done (``kept``)
+    and how many this one ran."""
+
     folder: Path
     database: Path
     table: Path
     figures: list[Path]
     logs: list[Path]
+    kept: int
+    ran: int
 
 
 @dataclass(frozen=True)
@@ -118,37 +141,68 @@ class Experiment:
         return f"{self.case}-paper-grid" if self.paper_grid else self.case
 
 
+@dataclass(frozen=True)
+class Part:
+    """What a task of a study brings back: its experiment, cut down to the planners it ran
+    (consecutive ones, in the study's order), their log as text and their recorder's plain
+    data (without the robot and the simulator)."""
+
+    experiment: Experiment
+    log: str
+    recorder: RunRecorder
+
+
 def run_study(
     config: StudyConfig, show_progress: bool = True, cluster: Cluster | None = None
 ) -> StudyResult:
     """Benchmark every planner on every case; write logs, database, table and figures.
 
     Without ``cluster`` the experiments run in this process, one after another; with one,
-    as tasks on that Dask cluster (see distributed.py), a failed task raising
-    GridplanTaskError. A Ctrl-C (KeyboardInterrupt) takes effect at once, or in this
-    process at the end of the run during a run of one of OMPL's planners (see
-    interrupts.py), and leaves no study folder behind.
+    as one task per planner and experiment on that Dask cluster (see distributed.py), a
+    failed task raising GridplanTaskError once the others have ended. Each finished task
+    is kept in the study's staging folder (``out / .NAME.partial``) as it arrives: after
+    a failure, a Ctrl-C (KeyboardInterrupt) or a killed process, ``config.resume`` runs
+    only what is missing (see staging.resumable). A Ctrl-C takes effect at once, or in
+    this process at the end of the run during a run of one of OMPL's planners (see
+    interrupts.py); no study folder is written unless the study is complete.
     """
     study = _resolve(config)
     destination = Path(config.out) / study.name
     fix = "choose another --name or pass --force"
-    with staged_folder(destination, config.force, fix) as staging:
-        experiments = _experiments(config, study)
-        if cluster is None:
-            logs, recorders = _run_experiments(config, study, experiments, staging, show_progress)
-        else:
-            tasks = _planner_tasks(config, experiments)
-            results = run_experiments(cluster, tasks, config.runs, show_progress)
-            logs, recorders = _saved(study, experiments, results, staging)
-        database = staging / f"{study.name}.db"
-        with contextlib.redirect_stdout(io.StringIO()):  # it prints a line per planner
-            ot.readBenchmarkLog(str(database), [str(log) for log in logs], False)
-            ot.computeViews(str(database), False)
-        table = write_table(database, staging / "table1.md")
-        figures = write_figures(
-            database, recorders, study.world, study.robot, study.scenarios, study.resolution,
-            staging,
-        )  # fmt: skip
+    check_destination(destination, config.force, fix)
+    experiments = _experiments(config, study)
+    with resumable(
+        unfinished_run_folder(destination),
+        _configuration(config, study),
+        config.resume,
+        config.force,
+        "task",
+        "pass --force",
+    ) as unfinished:
+        parts = _kept_parts(unfinished.kept, experiments)
+        kept = len(parts)
+
+        def arrived(part: Part) -> None:
+            unfinished.add(part)
+            parts.append(part)
+
+        missing = _missing(experiments, parts, one_planner_each=cluster is not None)
+        if missing and cluster is None:
+            _run_experiments(config, study, missing, arrived, show_progress)
+        elif missing and cluster is not None:
+            tasks = _planner_tasks(config, missing)
+            run_on_cluster(cluster, tasks, config.runs, show_progress, arrived, kept)
+        with staged_folder(destination, config.force, fix) as staging:
+            logs, recorders = _saved(study, experiments, parts, staging)
+            database = staging / f"{study.name}.db"
+            with contextlib.redirect_stdout(io.StringIO()):  # it prints a line per planner
+                ot.readBenchmarkLog(str(database), [str(log) for log in logs], False)
+                ot.computeViews(str(database), False)
+            table = write_table(database, staging / "table1.md")
+            figures = write_figures(
+                database, recorders, study.world, study.robot, study.scenarios,
+                study.resolution, staging,
+            )  # fmt: skip
 
     def moved(path: Path) -> Path:
         return destination / path.name
@@ -159,7 +213,65 @@ def run_study(
         table=moved(table),
         figures=[moved(f) for f in figures],
         logs=[moved(log) for log in logs],
+        kept=kept,
+        ran=len(missing),
     )
+
+
+def _configuration(config: StudyConfig, study: _Study) -> dict[str, str]:
+    """What the study's results depend on, named as it is set: an unfinished study is
+    resumed only with all of it the same."""
+    starts_and_goals = [(name, s.start, s.goal) for name, s in study.scenarios.items()]
+    return {
+        "world": f"{study.world.name}, obstacles {world_digest(study.world)}",
+        "--allow-unknown": str(config.allow_unknown),
+        "--cases": ",".join(study.scenarios),
+        "the cases' starts and goals": digest(starts_and_goals),
+        "--planners": ",".join(config.planners),
+        "--runs": str(config.runs),
+        "--time-limit": repr(config.time_limit),
+        "memory limit (MB)": repr(config.memory_limit_mb),
+        "--resolution": repr(study.resolution),
+        "--simulate": str(config.simulate),
+    }
+
+
+def _kept_parts(kept: list[Part], experiments: list[Experiment]) -> list[Part]:
+    """The parts of an earlier run of the study, less any that are not of one of its
+    experiments or repeat a planner of one already taken."""
+    whole = {experiment.name: experiment for experiment in experiments}
+    parts: list[Part] = []
+    done: set[tuple[str, str]] = set()
+    for part in kept:
+        experiment = whole.get(part.experiment.name)
+        ran = {(part.experiment.name, planner) for planner in part.experiment.planners}
+        if (
+            experiment is not None
+            and replace(part.experiment, planners=experiment.planners) == experiment
+            and set(part.experiment.planners) <= set(experiment.planners)
+            and not ran & done
+        ):
+            parts.append(part)
+            done |= ran
+    return parts
+
+
+def _missing(
+    experiments: list[Experiment], parts: list[Part], one_planner_each: bool
+) -> list[Experiment]:
+    """The experiments cut down to the planners that no part has run: one planner each (a
+    task on a cluster), or each run of consecutive ones (in-process; the whole experiment
+    when nothing of it is kept)."""
+    missing = []
+    for experiment in experiments:
+        ran = {p for part in parts if part.experiment.name == experiment.name
+               for p in part.experiment.planners}  # fmt: skip
+        for is_done, consecutive in itertools.groupby(experiment.planners, ran.__contains__):
+            planners = tuple(consecutive)
+            if not is_done:
+                groups = [(p,) for p in planners] if one_planner_each else [planners]
+                missing += [replace(experiment, planners=group) for group in groups]
+    return missing
 
 
 def _resolve(config: StudyConfig) -> _Study:
@@ -232,13 +344,13 @@ def _run_experiments(
     config: StudyConfig,
     study: _Study,
     experiments: list[Experiment],
-    staging: Path,
+    arrived: Callable[[Part], None],
     show_progress: bool,
-) -> tuple[list[Path], dict[str, RunRecorder]]:
-    """Every experiment of the study: their logs, and the recorders of the main ones."""
+) -> None:
+    """Each of ``experiments`` (some of the study's planners on one of its experiments)
+    in one Benchmark in this process; ``arrived(part)`` as each has run."""
     executed = _executed_run(study) if config.simulate else None
     total = config.runs * sum(len(e.planners) for e in experiments)
-    logs, recorders = [], {}
     # disable=None: tqdm draws only when stderr is a terminal.
     with (
         tqdm(total=total, unit="run", disable=None if show_progress else True) as progress,
@@ -256,47 +368,34 @@ def _run_experiments(
                 interrupts.finish_run()
                 progress.update()
 
-            log, recorder = _run_experiment(
-                config, study, experiment, staging, before_run, after_run, executed
-            )
-            logs.append(log)
-            if not experiment.paper_grid:
-                recorders[experiment.case] = recorder
-    return logs, recorders
+            arrived(_run_experiment(config, study, experiment, before_run, after_run, executed))
 
 
 def _saved(
-    study: _Study,
-    experiments: list[Experiment],
-    results: list[tuple[str, RunRecorder]],
-    staging: Path,
+    study: _Study, experiments: list[Experiment], parts: list[Part], staging: Path
 ) -> tuple[list[Path], dict[str, RunRecorder]]:
-    """``_run_experiments``'s logs and recorders, of experiments run elsewhere (each one's
-    log text and recorder in ``results``): their logs written to ``staging``."""
+    """Each experiment's log, merged from its parts and written to ``staging``, and the
+    merged recorders of the experiments on the study's grid, by case."""
     logs, recorders = [], {}
-    for experiment, (text, recorder) in zip(experiments, results, strict=True):
+    for experiment in experiments:
+        own = sorted(
+            (part for part in parts if part.experiment.name == experiment.name),
+            key=lambda part: experiment.planners.index(part.experiment.planners[0]),
+        )
         log = staging / _log_name(study, experiment)
-        log.write_text(text)
+        log.write_text(merge_logs([part.log for part in own]))
         logs.append(log)
         if not experiment.paper_grid:
-            recorders[experiment.case] = recorder
+            recorders[experiment.case] = merged_recorder([part.recorder for part in own])
     return logs, recorders
 
 
-def _planner_tasks(config: StudyConfig, experiments: list[Experiment]) -> list[list[Task]]:
-    """Per experiment, one task per planner (in the study's order) for a Dask worker, whose
-    own folder may differ from this process's: the study's paths made absolute."""
+def _planner_tasks(config: StudyConfig, experiments: list[Experiment]) -> list[Task]:
+    """A task for a Dask worker of each of ``experiments`` (one planner each), whose own
+    folder may differ from this process's: the study's paths made absolute."""
     shipped = replace(config, world=_absolute(config.world), scenarios=_absolute(config.scenarios))
     return [
-        [
-            Task(
-                f"{experiment.name} {planner}",
-                run_experiment_task,
-                (shipped, replace(experiment, planners=(planner,))),
-            )
-            for planner in experiment.planners
-        ]
-        for experiment in experiments
+        Task(f"{e.name} {e.planners[0]}", run_experiment_task, (shipped, e)) for e in experiments
     ]
 
 
@@ -304,16 +403,11 @@ def _absolute(path: Path | None) -> Path | None:
     return None if path is None else Path(path).resolve()
 
 
-def run_experiment_task(config: StudyConfig, experiment: Experiment) -> tuple[str, RunRecorder]:
-    """``experiment`` run where only the study's description is at hand (a Dask worker):
-    its log text and its recorder's plain data (without the robot and the simulator)."""
+def run_experiment_task(config: StudyConfig, experiment: Experiment) -> Part:
+    """``experiment`` run where only the study's description is at hand (a Dask worker)."""
     study = _resolved(config)
     executed = _executed_run(study) if config.simulate else None
-    with tempfile.TemporaryDirectory(prefix="gridplan-") as folder:
-        log, recorder = _run_experiment(
-            config, study, experiment, Path(folder), None, None, executed
-        )
-        return log.read_text(), replace(recorder, robot=None, executed=None)
+    return _run_experiment(config, study, experiment, None, None, executed)
 
 
 def _log_name(study: _Study, experiment: Experiment) -> str:
@@ -324,11 +418,10 @@ def _run_experiment(
     config: StudyConfig,
     study: _Study,
     experiment: Experiment,
-    staging: Path,
     before_run: PlannerEvent | None,
     after_run: PlannerEvent | None,
     executed: ExecutedRun | None,
-) -> tuple[Path, RunRecorder]:
+) -> Part:
     scenario = study.scenarios[experiment.case]
     ss = make_setup(scenario=scenario, world=study.world, robot=study.robot)
     benchmark = ot.Benchmark(ss, f"{study.name} {experiment.name}")
@@ -352,9 +445,11 @@ def _run_experiment(
         after_run=after_run,
         executed=executed if main else None,
     )
-    log = staging / _log_name(study, experiment)
-    benchmark.saveResultsToFile(str(log))
-    return log, recorder
+    with tempfile.TemporaryDirectory(prefix="gridplan-") as folder:
+        log = Path(folder) / _log_name(study, experiment)
+        benchmark.saveResultsToFile(str(log))
+        text = log.read_text()
+    return Part(experiment, text, replace(recorder, robot=None, executed=None))
 
 
 def _executed_run(study: _Study) -> ExecutedRun:

@@ -38,8 +38,10 @@ def main(argv: list[str] | None = None) -> int:
     except (GridplanInputError, GridplanTaskError) as err:
         print(f"gridplan {args.command}: error: {err}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"\ngridplan {args.command}: interrupted; nothing was written", file=sys.stderr)
+    except KeyboardInterrupt as interrupt:
+        # A resumable run says what it kept (see staging.resumable).
+        kept = str(interrupt) or "nothing was written"
+        print(f"\ngridplan {args.command}: interrupted; {kept}", file=sys.stderr)
         return 130
 
 

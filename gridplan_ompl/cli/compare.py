@@ -77,7 +77,19 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         action="store_true",
         help="a short study (2 runs of 1 s each) for a first look, under a minute",
     )
-    compare.add_argument("--force", action="store_true", help="replace an existing study folder")
+    compare.add_argument(
+        "--force",
+        action="store_true",
+        help="replace an existing study folder (and, without --resume, start over from an "
+        "unfinished study's staging folder)",
+    )
+    compare.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the unfinished study of the same options in OUT/.NAME.partial (left by "
+        "Ctrl-C, a killed process, a failed task or a lost scheduler): keep the tasks it "
+        "finished and run only the missing ones",
+    )
     compare.add_argument(
         "--simulate",
         action="store_true",
@@ -115,6 +127,7 @@ def run(args: argparse.Namespace) -> int:
         scenarios=args.scenarios,
         allow_unknown=args.allow_unknown,
         simulate=args.simulate,
+        resume=args.resume,
     )
     started = time.perf_counter()
     result = run_study(config, show_progress=not args.no_progress, cluster=cluster)
@@ -122,6 +135,8 @@ def run(args: argparse.Namespace) -> int:
     summary = table[table.index("| case | planner") : table.index("## Differences")]
     print(summary.rstrip())
     print(f"\nStudy written to {result.folder} in {time.perf_counter() - started:.0f} s:")
+    if args.resume:
+        print(f"  {result.kept} tasks kept from the unfinished study, {result.ran} run now")
     for path in (*result.logs, result.database, result.table, *result.figures):
         print(f"  {path}")
     print(f"Open the database in Planner Arena: gridplan arena {result.database}")

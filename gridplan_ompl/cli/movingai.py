@@ -3,11 +3,20 @@
 from __future__ import annotations
 
 import argparse
-import functools
+import csv
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from ..queries import solve_queries, solve_queries_on
-from ..world import load_movingai_map, load_movingai_queries
+from ..errors import GridplanInputError
+from ..queries import ChunkEvent, QueryResult, solve_queries, solve_queries_on
+from ..staging import digest, resumable, staged_file, unfinished_run_folder
+from ..world import (
+    MovingAIQuery,
+    OccupancyWorld,
+    load_movingai_map,
+    load_movingai_queries,
+    world_digest,
+)
 from ..world.movingai import check_queries_fit, map_beside
 from .options import add_cluster_options, add_planner_option, cluster_option, describe_world
 
@@ -19,6 +28,10 @@ DEFAULT_PLANNER = "ModifiedAStar"
 DEFAULT_TIME_LIMIT = 10.0
 # Mismatches listed one per line; the rest are counted.
 MAX_LISTED = 20
+CSV_COLUMNS = (
+    "line", "start_x", "start_y", "goal_x", "goal_y", "optimal_length", "status", "solved",
+    "length", "matches", "expanded_nodes", "planning_time",
+)  # fmt: skip
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -51,7 +64,23 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         metavar="S",
         help="seconds each query may take (default: %(default)g)",
     )
-    add_cluster_options(movingai, "the queries, in one contiguous chunk per worker")
+    movingai.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="FILE.csv",
+        help="also write each query's result to FILE.csv (one row per line of the scenario "
+        f"file: {', '.join(CSV_COLUMNS)}); the results are kept in .FILE.csv.partial beside "
+        "it as they arrive, for --resume",
+    )
+    movingai.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the unfinished run of the same options for --out (left by Ctrl-C, a "
+        "killed process, a failed task or a lost scheduler): keep the queries it solved and "
+        "solve only the others",
+    )
+    add_cluster_options(movingai, "the queries, in contiguous chunks of 20")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -59,17 +88,28 @@ def run(args: argparse.Namespace) -> int:
 
     ou.setLogLevel(ou.LOG_ERROR)
     cluster = cluster_option(args)
+    if args.resume and args.out is None:
+        raise GridplanInputError(
+            "--resume needs --out FILE.csv: an unfinished run is kept beside its output"
+        )
     queries = load_movingai_queries(args.scenarios)
     map_file = args.map if args.map is not None else map_beside(args.scenarios, queries)
     world = load_movingai_map(map_file)
     check_queries_fit(queries, world)
     print(f"map         {describe_world(world)}")
     print(f"planner     {args.planner}, {len(queries)} queries from {args.scenarios}")
-    if cluster is None:
-        results = solve_queries(world, queries, args.planner, args.time_limit)
+
+    def solve(todo: Sequence[MovingAIQuery], on_chunk: ChunkEvent | None) -> list[QueryResult]:
+        if cluster is None:
+            return solve_queries(world, todo, args.planner, args.time_limit, on_chunk)
+        return solve_queries_on(
+            cluster, map_file.resolve(), todo, args.planner, args.time_limit, on_chunk
+        )
+
+    if args.out is None:
+        results = solve(queries, None)
     else:
-        load = functools.partial(load_movingai_map, map_file.resolve())
-        results = solve_queries_on(cluster, load, queries, args.planner, args.time_limit)
+        results = _solved_and_written(args, world, queries, solve)
     mismatches = [
         (query, result)
         for query, result in zip(queries, results, strict=True)
@@ -94,3 +134,55 @@ def run(args: argparse.Namespace) -> int:
         f"query, which builds the search graph, took {times[0] * 1e3:.1f} ms)"
     )
     return 1 if mismatches and args.planner in OPTIMAL_PLANNERS else 0
+
+
+def _solved_and_written(
+    args: argparse.Namespace,
+    world: OccupancyWorld,
+    queries: list[MovingAIQuery],
+    solve: Callable[[Sequence[MovingAIQuery], ChunkEvent | None], list[QueryResult]],
+) -> list[QueryResult]:
+    """Every query's result, each chunk kept in the run's staging folder as it is solved
+    (with --resume, those of an unfinished run are kept and not solved again), then
+    written to ``--out`` all or nothing."""
+    configuration = {
+        "map": f"{world.name}, cells {world_digest(world)}",
+        "queries": digest([(q.line, q.start, q.goal) for q in queries]),
+        "--planner": args.planner,
+        "--time-limit": repr(args.time_limit),
+    }
+    folder = unfinished_run_folder(args.out)
+    with resumable(folder, configuration, args.resume, False, "query", "delete it") as run:
+        done: dict[int, QueryResult] = dict(run.kept)  # by line
+        todo = [query for query in queries if query.line not in done]
+        if args.resume:
+            print(
+                f"resumed     {len(queries) - len(todo)} of {len(queries)} queries kept from "
+                f"{folder}, {len(todo)} to solve"
+            )
+
+        def arrived(first: int, results: list[QueryResult]) -> None:
+            solved = [
+                (query.line, result) for query, result in zip(todo[first:], results, strict=False)
+            ]
+            run.add(*solved)
+            done.update(solved)
+
+        if todo:
+            solve(todo, arrived)
+        results = [done[query.line] for query in queries]
+        with staged_file(args.out) as staging, staging.open("w", newline="") as file:
+            writer = csv.writer(file)
+            writer.writerow(CSV_COLUMNS)
+            for query, result in zip(queries, results, strict=True):
+                writer.writerow(_row(query, result))
+    return results
+
+
+def _row(query: MovingAIQuery, result: QueryResult) -> list[object]:
+    return [
+        query.line, *query.start, *query.goal, repr(query.optimal_length), result.status,
+        int(result.solved), repr(result.length),
+        int(result.solved and query.matches(result.length)),
+        "" if result.expanded is None else result.expanded, repr(result.planning_time),
+    ]  # fmt: skip

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 from ..benchmark.planners import PLANNER_FACTORIES
 from ..checks import Point, point
-from ..cluster import Cluster
+from ..cluster import ALLOWED_FAILURES, Cluster
 from ..errors import GridplanInputError
 from ..staging import staged_file
 from ..world import OccupancyWorld, World, load_scenarios, load_world, own_scenarios
@@ -54,13 +54,15 @@ def add_cluster_options(parser: argparse.ArgumentParser, work: str) -> None:
         type=int,
         metavar="N",
         help=f"run {work} on N new Dask worker processes on this machine (needs the dask "
-        "extra; default: in this process)",
+        "extra; default: in this process); a task whose worker dies runs again on a new "
+        f"one, {ALLOWED_FAILURES} times at most (Dask's allowed-failures)",
     )
     where.add_argument(
         "--scheduler",
         metavar="ADDRESS",
         help=f"run {work} on the existing Dask cluster whose scheduler is at ADDRESS "
-        "(tcp://HOST:8786)",
+        "(tcp://HOST:8786); a task whose worker dies runs again as often as its scheduler's "
+        "distributed.scheduler.allowed-failures says (3 by default)",
     )
 
 

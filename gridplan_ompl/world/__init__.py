@@ -23,7 +23,7 @@ from .occupancy import (
 )
 from .ros_map import load_ros_map, map_server_values, read_map_yaml
 from .scenarios import Scenario, load_scenarios, own_scenarios, scenarios_beside
-from .world import Bounds, World, default_resolution, load_world
+from .world import Bounds, World, default_resolution, load_world, world_digest
 
 if TYPE_CHECKING:
     from .ace_lab import ace_lab_parts, build_ace_lab, write_ace_lab
@@ -60,6 +60,7 @@ __all__ = [
     "read_map_yaml",
     "scenarios_beside",
     "view_box",
+    "world_digest",
     "write_ace_lab",
 ]
 

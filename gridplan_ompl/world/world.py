@@ -8,15 +8,17 @@ interface, so any world file they are given plans the same way.
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
+import numpy as np
 from ompl import base as ob
 
 from ..errors import GridplanInputError
 from ..resources import default_world_file
 from ..robot import Robot
-from .mesh import load_mesh_world
+from .mesh import MeshWorld, load_mesh_world
 from .movingai import load_movingai_map
 from .occupancy import OccupancyWorld
 from .ros_map import load_ros_map
@@ -80,3 +82,24 @@ def load_world(path: str | Path | None = None, allow_unknown: bool = False) -> W
 def default_resolution(world: World) -> float:
     """The grid planners' natural cell size on ``world``: a map's own cells, else 5 cm."""
     return world.resolution if isinstance(world, OccupancyWorld) else DEFAULT_RESOLUTION
+
+
+def world_digest(world: World) -> str:
+    """A short digest of what the robot meets in ``world``: a mesh's triangles; a map's
+    cells, where they lie and their size, and whether its unknown cells and its robot
+    (a point or a disk) block. Worlds whose digests are equal plan alike."""
+    if isinstance(world, OccupancyWorld):
+        parts = [
+            world.cells,
+            np.array(world.bounds),
+            np.array([world.resolution]),
+            np.array([world.allow_unknown, world.point_robot]),
+        ]
+    elif isinstance(world, MeshWorld):
+        parts = [np.asarray(world.geometry.vertices), np.asarray(world.geometry.faces)]
+    else:
+        raise TypeError(f"no digest of a {type(world).__name__}")
+    digest = hashlib.sha256()
+    for part in parts:
+        digest.update(np.ascontiguousarray(part).tobytes())
+    return digest.hexdigest()[:16]
