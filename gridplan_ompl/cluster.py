@@ -39,6 +39,16 @@ CONNECT_TIMEOUT = 5.0
 # How often a task on a LocalCluster may lose its worker and still be run again (Dask's
 # distributed.scheduler.allowed-failures, and its default): the next loss reports it.
 ALLOWED_FAILURES = 3
+# Dask's settings while a LocalCluster runs. Its nannies restart a worker that dies; but
+# Dask would also close a nanny for good once its worker has been missing for 15 s after a
+# loss, which a task that crashes its workers again and again makes likely (a worker may
+# take seconds to start again on a busy machine): the cluster then shrinks, and with no
+# worker left the run waits for ever. So that never happens within a run; and should every
+# worker be gone all the same, a task that waits a minute for one fails.
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.deploy.lost-worker-timeout": "365d",
+    "distributed.scheduler.no-workers-timeout": "60s",
+}
 
 
 @dataclass(frozen=True)
@@ -77,6 +87,7 @@ def dask_client(cluster: Cluster) -> Iterator[Client]:
     """A Dask client of ``cluster``: a new LocalCluster, shut down at the end of the block,
     or the scheduler at its address (GridplanInputError when it cannot be reached)."""
     try:
+        import dask
         import distributed
     except ImportError:
         raise GridplanInputError(
@@ -98,6 +109,7 @@ def dask_client(cluster: Cluster) -> Iterator[Client]:
             if cluster.scheduler is not None:
                 client = _connect(distributed, cluster.scheduler)
             else:
+                stack.enter_context(dask.config.set(LOCAL_CLUSTER_CONFIG))
                 local = stack.enter_context(_local_cluster(cluster))
                 client = distributed.Client(local, set_as_default=False)
             stack.callback(client.close)
@@ -166,7 +178,8 @@ def run_tasks(
     worker holds just the task it runs: when it dies, that task alone counts the loss
     (Dask's allowed-failures counts every task the dead worker held). A failed task (it
     raised, or lost too many workers) does not stop the others: once they have ended,
-    GridplanTaskError names it, and how many others failed. A lost scheduler raises
+    GridplanTaskError names the first failed task (in the order of ``tasks``) and why, and
+    the others that failed. A lost scheduler raises
     GridplanTaskError at once. Leaving early cancels the tasks still to run (one already
     running on an existing cluster's worker runs to its end there).
     """
@@ -175,8 +188,7 @@ def run_tasks(
     run = uuid.uuid4().hex[:8]
     log_level = ou.getLogLevel()  # the workers log what this process would
     waiting = iter(enumerate(tasks))
-    position: dict[Any, int] = {}  # a future's key: its task's index
-    futures: list[Future] = []
+    submitted: dict[Future, int] = {}  # a future not yet done with: its task's index
     running = as_completed(loop=client.loop)
 
     def submit(count: int) -> None:
@@ -185,27 +197,31 @@ def run_tasks(
                 _call, task.function, task.args, log_level, key=f"{task.label} ({run}:{i})",
                 pure=False,
             )  # fmt: skip
-            position[future.key] = i
-            futures.append(future)
+            submitted[future] = i
             running.add(future)
 
     results: list[Any] = [None] * len(tasks)
-    failures: list[tuple[str, str]] = []  # label, why
+    failures: list[tuple[int, str, str]] = []  # index, label, why
     try:
         submit(worker_slots(client))
         for future in running:
-            index = position[future.key]
+            index = submitted[future]
             if future.status == "finished":
                 results[index] = future.result()
                 if on_result is not None:
                     on_result(index, results[index])
             else:
-                failures.append((tasks[index].label, _why(client, future)))
+                failures.append((index, tasks[index].label, _why(client, future)))
+            # Its result lives on a worker until released, and would be computed again
+            # if that worker died.
+            future.release()
+            del submitted[future]
             submit(worker_slots(client) - running.count())
     finally:
-        client.cancel(futures)
+        client.cancel(list(submitted))
     if failures:
-        (label, why), others = failures[0], [repr(label) for label, _ in failures[1:]]
+        failures.sort(key=lambda failure: failure[0])  # in the tasks' order
+        (_, label, why), others = failures[0], [repr(label) for _, label, _ in failures[1:]]
         more = f" ({len(others)} more failed: {', '.join(others)})" if others else ""
         raise GridplanTaskError(f"task {label!r} failed: {why}{more}")
     return results

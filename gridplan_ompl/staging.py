@@ -114,11 +114,12 @@ class UnfinishedRun:
     program wrote.
     """
 
-    def __init__(self, folder: Path, kept: list[Any]) -> None:
+    def __init__(self, folder: Path, kept: list[Any], whole: int) -> None:
         self.folder = folder
         self.kept = kept
         self.added = 0
         self._file = (folder / RESULTS_FILE).open("ab")
+        self._file.truncate(whole)  # what follows the whole results, a crash cut short
 
     @property
     def count(self) -> int:
@@ -151,11 +152,11 @@ def resumable(
 
     With ``resume``, a folder left by a run of the same ``configuration`` and the same
     versions of this program and of OMPL is continued (a folder of another is refused,
-    naming the settings that differ); without it, an existing
-    folder is refused unless ``start_over``, which deletes it. When the block ends without
-    an exception the folder is deleted: its results are in the outputs by then. Otherwise
-    it is kept if it holds a result, and a KeyboardInterrupt or GridplanTaskError is raised
-    again with a note of how many ``unit``s are kept there and that ``--resume`` continues;
+    naming the settings that differ); without it, an existing folder is refused unless
+    ``start_over``, which deletes it. When the block ends without an exception the folder
+    is deleted: its results are in the outputs by then. Otherwise it is kept if it holds a
+    result, and a KeyboardInterrupt or GridplanTaskError is raised again with a note of
+    how many ``unit``s are kept there and that ``--resume`` continues;
     ``how_to_start_over`` ("pass --force") completes the refusals' messages.
     """
     configuration = {
@@ -174,7 +175,11 @@ def resumable(
         _check_configuration(folder, configuration, how_to_start_over)
     else:
         _create(folder, configuration)
-    run = UnfinishedRun(folder, _read_results(folder / RESULTS_FILE, how_to_start_over))
+    try:
+        kept, whole = _read_results(folder / RESULTS_FILE)
+    except pickle.UnpicklingError as err:
+        raise GridplanInputError(f"{folder}: {err}; {how_to_start_over} to start over") from None
+    run = UnfinishedRun(folder, kept, whole)
     try:
         yield run
     except BaseException as error:
@@ -234,14 +239,18 @@ def _check_configuration(folder: Path, configuration: dict[str, str], start_over
         )
 
 
-def _read_results(path: Path, start_over: str) -> list[Any]:
-    """The whole results in ``path``, in order; a result cut short at its end (a crash
-    while it was written) is dropped from the file too, so that results added later follow
-    the last whole one."""
+def unfinished_results(folder: Path) -> list[Any]:
+    """The results an unfinished run left in ``folder`` (see UnfinishedRun), in the order
+    they arrived."""
+    return _read_results(folder / RESULTS_FILE)[0]
+
+
+def _read_results(path: Path) -> tuple[list[Any], int]:
+    """The whole results in ``path``, in order, and the length of the file they fill: a
+    result cut short at its end (a crash while it was written) is left out.
+    UnpicklingError for a whole result that this program cannot read back."""
+    data = path.read_bytes() if path.exists() else b""
     results: list[Any] = []
-    if not path.exists():
-        return results
-    data = path.read_bytes()
     at = 0
     while at + _HEADER.size <= len(data):
         length, crc = _HEADER.unpack_from(data, at)
@@ -250,12 +259,9 @@ def _read_results(path: Path, start_over: str) -> list[Any]:
             break
         try:
             results.append(pickle.loads(payload))
-        except Exception as err:  # a whole result that this program cannot read back
-            raise GridplanInputError(
-                f"{path} holds a result this program cannot read ({err!r}); "
-                f"{start_over} to start over"
+        except Exception as err:
+            raise pickle.UnpicklingError(
+                f"it holds a result this program cannot read ({err!r})"
             ) from None
         at += _HEADER.size + length
-    if at < len(data):
-        os.truncate(path, at)
-    return results
+    return results, at

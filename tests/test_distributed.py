@@ -1,11 +1,17 @@
 """`gridplan compare` and `gridplan movingai` on Dask: the same results as in-process (all
-but the times), logs OMPL reads, failures in one line with nothing written, Ctrl-C and no
-process left behind. Real OMPL in real worker processes: one LocalCluster of two workers,
-started as ``--workers 2`` starts it, serves the module through its scheduler's address."""
+but the times), logs OMPL reads, failures in one line, Ctrl-C and no process left behind;
+and real faults: a worker killed mid-task, a task that crashes every worker it runs on, a
+killed `gridplan compare`, a lost scheduler, each resumed. Real OMPL in real worker
+processes: one LocalCluster of two workers, started as ``--workers 2`` starts it, serves
+the module through its scheduler's address."""
 
 from __future__ import annotations
 
 import contextlib
+import csv
+import ctypes
+import functools
+import json
 import os
 import re
 import signal
@@ -16,19 +22,29 @@ import sys
 import time
 from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import psutil
 import pytest
+from distributed import WorkerPlugin
 
 from gridplan_ompl.benchmark import PLANNER_FACTORIES, StudyConfig, run_study
 from gridplan_ompl.benchmark.study import Experiment, run_experiment_task
 from gridplan_ompl.cli import main
-from gridplan_ompl.cluster import CONNECT_TIMEOUT, Cluster, Task, dask_client, run_tasks
+from gridplan_ompl.cluster import (
+    ALLOWED_FAILURES,
+    CONNECT_TIMEOUT,
+    Cluster,
+    Task,
+    dask_client,
+    run_tasks,
+)
 from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
-from gridplan_ompl.planners import ModifiedAStar
-from gridplan_ompl.queries import solve_queries, solve_queries_on
+from gridplan_ompl.planners import GridAStar, ModifiedAStar
+from gridplan_ompl.queries import CHUNK_QUERIES, solve_queries, solve_queries_on
+from gridplan_ompl.staging import unfinished_results
 from gridplan_ompl.world import load_movingai_map, load_movingai_queries
 
 from .terminal import gridplan_in_terminal
@@ -42,6 +58,12 @@ RESULT_COLUMNS = (
     "solution_segments",
 )  # fmt: skip
 NUMBER = re.compile(r"[-+]?(0x[0-9a-f]+|\d+(\.\d*)?(e[-+]?\d+)?)")
+# The study the fault tests break: a deterministic grid planner and RRTstar, which plans
+# for its whole second (4 experiments in-process, 6 tasks on a cluster).
+FAULTS = {
+    "name": "faults", "cases": ("case2", "case3"), "planners": ("ModifiedAStar", "RRTstar"),
+    "runs": 1, "time_limit": 1.0,
+}  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -53,6 +75,12 @@ def client():
 @pytest.fixture(scope="module")
 def scheduler(client) -> Cluster:
     return Cluster(scheduler=client.scheduler.address)
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory):
+    """The FAULTS study run in this process, without a fault."""
+    return run_study(StudyConfig(out=tmp_path_factory.mktemp("serial"), **FAULTS), False)
 
 
 def _config(out: Path, **options) -> StudyConfig:
@@ -72,6 +100,62 @@ def _results(database: Path) -> list[tuple]:
             "FROM runs JOIN experiments ON runs.experimentid = experiments.id "
             "JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id ORDER BY runs.id"
         ).fetchall()
+
+
+def _assert_rows_as_serial(study, serial) -> None:
+    """``study`` has the serial study's files, ModifiedAStar's rows all equal to its, and
+    RRTstar's runs every one (their numbers depend on timing and on the random seed)."""
+    assert sorted(p.name for p in study.folder.iterdir()) == sorted(
+        p.name for p in serial.folder.iterdir()
+    )
+    rows, reference = _results(study.database), _results(serial.database)
+    planner = 6  # the column of the planner's name
+
+    def of(planner_name: str, table: list[tuple]) -> list[tuple]:
+        return [row for row in table if row[planner] == f"geometric_{planner_name}"]
+
+    assert len(of("ModifiedAStar", rows)) == 4  # 2 cases x 2 grids x 1 run
+    assert of("ModifiedAStar", rows) == of("ModifiedAStar", reference)
+    assert [row[: planner + 1] for row in of("RRTstar", rows)] == [
+        row[: planner + 1] for row in of("RRTstar", reference)
+    ]
+    assert len(of("RRTstar", rows)) == 2
+
+
+def _rrtstar(keys: list) -> bool:
+    """Is one of these task keys an RRTstar task's?"""
+    return any(" RRTstar (" in str(key) for key in keys)
+
+
+def _crash(record: Path, si, resolution: float):
+    """A planner factory that crashes the process, as a segfault inside OMPL would: it
+    notes the attempt in ``record`` first."""
+    with record.open("a") as file:
+        file.write(f"{os.getpid()}\n")
+    ctypes.string_at(0)  # reads address 0: SIGSEGV
+
+
+def _grid_a_star(si, resolution: float):
+    """GridAStar under the name Crash."""
+    planner = GridAStar(si, resolution=resolution)
+    planner.setName("Crash")
+    return planner
+
+
+class _PlannerOnWorkers(WorkerPlugin):
+    """A planner factory in PLANNER_FACTORIES on every worker, those that nannies start
+    later included, as a newer version of the package would have it."""
+
+    name = "planner-on-workers"
+
+    def __init__(self, planner: str, factory) -> None:
+        self.planner, self.factory = planner, factory
+
+    def setup(self, worker) -> None:
+        PLANNER_FACTORIES[self.planner] = self.factory
+
+    def teardown(self, worker) -> None:
+        PLANNER_FACTORIES.pop(self.planner, None)
 
 
 def _shape(log: Path) -> list[str]:
@@ -159,40 +243,199 @@ def test_a_task_with_a_planner_the_worker_does_not_know_fails_in_one_line(client
     assert "\n" not in message
 
 
-def test_a_study_whose_workers_lack_a_planner_writes_nothing(scheduler, tmp_path, monkeypatch):
+def test_a_study_whose_workers_lack_a_planner_reports_every_task_and_writes_nothing(
+    scheduler, tmp_path, monkeypatch
+):
     # Known to this process only, as a planner of a newer version of the package would be.
     monkeypatch.setitem(
         PLANNER_FACTORIES, "LocalAStar", lambda si, res: ModifiedAStar(si, resolution=res)
     )
     config = _config(tmp_path, cases=("case3",), planners=("ModifiedAStar", "LocalAStar"))
-    with pytest.raises(GridplanTaskError, match=r"^task 'case3 LocalAStar' failed: unknown "):
+    with pytest.raises(GridplanTaskError) as raised:
         run_study(config, show_progress=False, cluster=scheduler)
+    # Each worker checks the study's planners: every task failed, and each is named.
+    assert re.fullmatch(
+        r"task 'case3 ModifiedAStar' failed: unknown planner\(s\) LocalAStar; known planners: "
+        r".* \(on worker tcp://127\.0\.0\.1:\d+\) \(2 more failed: 'case3 LocalAStar', "
+        r"'case3-paper-grid ModifiedAStar'\)",
+        str(raised.value),
+    )
     assert list(tmp_path.iterdir()) == []  # neither the study folder nor its staging
 
 
-def test_a_worker_that_dies_mid_task_fails_the_study_and_writes_nothing(
-    client, scheduler, tmp_path
-):
+def test_a_worker_killed_mid_task_costs_only_that_task(client, scheduler, serial, tmp_path):
     workers = client.run(os.getpid)
-    # RRTstar plans for its whole time limit: the task runs for a minute unless killed.
-    config = _config(tmp_path, cases=("case3",), planners=("RRTstar",), runs=1)
+    config = StudyConfig(out=tmp_path, **FAULTS)
     with ThreadPoolExecutor(1) as pool:
         study = pool.submit(run_study, config, False, scheduler)
-        for _ in range(300):  # looks 0.1 s apart, so a worker that never starts fails
-            busy = [w for w, tasks in client.processing().items() if tasks]
-            if busy or study.done():
+        for _ in range(300):  # looks 0.1 s apart, so a task that never starts fails
+            planning = [w for w, keys in client.processing().items() if _rrtstar(keys)]
+            if planning or study.done():
                 break
             time.sleep(0.1)
-        assert busy and not study.done()
-        time.sleep(1.0)
-        os.kill(workers[busy[0]], signal.SIGKILL)
-        with pytest.raises(GridplanTaskError) as raised:
-            study.result(timeout=30)
-    assert str(raised.value) == (
-        f"task 'case3 RRTstar' failed: its worker {busy[0]} died while running it"
-    )
-    assert list(tmp_path.iterdir()) == []
+        assert planning and not study.done()
+        time.sleep(0.2)  # into the task: it loads the lab, then plans for a second
+        assert _rrtstar(client.processing()[planning[0]])
+        os.kill(workers[planning[0]], signal.SIGKILL)
+        result = study.result(timeout=120)
+    # The killed task ran again on another worker, and nothing else was lost.
+    assert (result.kept, result.ran) == (0, 6)
+    _assert_rows_as_serial(result, serial)
     client.wait_for_workers(2, timeout=30)  # the nanny starts a new one
+
+
+def test_a_task_that_crashes_every_worker_is_reported_and_the_rest_kept(
+    client, scheduler, tmp_path, monkeypatch
+):
+    crashes = tmp_path / "crashes"
+    crashing = functools.partial(_crash, crashes)
+    # The study's names are checked here; the planner is made on the workers.
+    monkeypatch.setitem(PLANNER_FACTORIES, "Crash", crashing)
+    config = _config(tmp_path, cases=("case3",), planners=("JumpAStar", "Crash"), runs=1)
+    client.register_plugin(_PlannerOnWorkers("Crash", crashing))
+    try:
+        with pytest.raises(GridplanTaskError) as raised:
+            run_study(config, show_progress=False, cluster=scheduler)
+        # The same study once Crash plans: only its task is missing.
+        client.register_plugin(_PlannerOnWorkers("Crash", _grid_a_star))
+        monkeypatch.setitem(PLANNER_FACTORIES, "Crash", _grid_a_star)
+        resumed = run_study(replace(config, resume=True), show_progress=False, cluster=scheduler)
+    finally:
+        client.unregister_worker_plugin(_PlannerOnWorkers.name)
+    attempts = ALLOWED_FAILURES + 1
+    assert crashes.read_text().count("\n") == attempts  # each attempt's worker died
+    staging = re.escape(str(tmp_path / ".small.partial"))
+    assert re.fullmatch(
+        rf"task 'case3 Crash' failed: the worker running it died on each of its {attempts} "
+        rf"attempts \(Dask's allowed-failures is {ALLOWED_FAILURES}; the last was "
+        rf"tcp://127\.0\.0\.1:\d+\); the results of 2 tasks are kept in {staging}: the same "
+        r"command with --resume continues from there",
+        str(raised.value),
+    )
+    assert (resumed.kept, resumed.ran) == (2, 1)
+    client.wait_for_workers(2, timeout=30)
+
+
+def test_a_killed_study_resumes_with_only_its_missing_tasks(serial, tmp_path, capsys):
+    command = [
+        "compare", "--cases", ",".join(FAULTS["cases"]), "--planners",
+        ",".join(FAULTS["planners"]), "--runs", "1", "--time-limit", "1", "--out",
+        str(tmp_path), "--name", "faults", "--no-progress",
+    ]  # fmt: skip
+    staging = tmp_path / ".faults.partial"
+    killed = subprocess.Popen(
+        [sys.executable, "-m", "gridplan_ompl.cli", *command],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    _when_kept(staging, killed)
+    killed.kill()  # SIGKILL, mid-study: its first experiment is kept, 3 are still to run
+    killed.wait()
+    kept = unfinished_results(staging)
+    assert 1 <= len(kept) < 4
+    assert main([*command, "--resume", "--runs", "2"]) == 2
+    assert capsys.readouterr().err == (
+        f"gridplan compare: error: folder {staging} holds an unfinished run of other "
+        "settings (--runs: 1 there, 2 here); resume it with the settings it was started "
+        "with, or pass --force to start over\n"
+    )
+    resumed = subprocess.run(
+        [sys.executable, "-m", "gridplan_ompl.cli", *command, "--resume"],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert (resumed.returncode, resumed.stderr) == (0, "")
+    ran = 4 - len(kept)
+    assert f"  {len(kept)} tasks kept from the unfinished study, {ran} run now\n" in resumed.stdout
+    assert not staging.exists()
+    # A kept experiment is in the study as its killed run wrote it (times and all).
+    for part in kept:
+        assert (tmp_path / "faults" / f"faults.{part.experiment.name}.log").read_text() == part.log
+    result = replace(serial, folder=tmp_path / "faults", database=tmp_path / "faults/faults.db")
+    _assert_rows_as_serial(result, serial)
+
+
+def _when_kept(staging: Path, run: subprocess.Popen, polls: int = 1200) -> None:
+    """Wait until the run has kept a result in ``staging``: looks 0.05 s apart, at most
+    ``polls`` of them, and none once the run has ended."""
+    results = staging / "results"
+    for _ in range(polls):
+        if (results.exists() and results.stat().st_size) or run.poll() is not None:
+            break
+        time.sleep(0.05)
+    assert results.exists() and results.stat().st_size and run.poll() is None
+
+
+@contextlib.contextmanager
+def _external_cluster(folder: Path) -> Iterator[tuple[subprocess.Popen, str]]:
+    """A Dask scheduler and one worker of one thread, each started as `dask scheduler` and
+    `dask worker` start them, in sessions of their own; the scheduler's process and
+    address. Both are killed at the end of the block."""
+    address_file = folder / "scheduler.json"
+    options = ["--scheduler-file", str(address_file), "--no-dashboard"]
+    processes = [
+        subprocess.Popen(
+            [sys.executable, "-m", *command, *options],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
+        for command in (
+            ["distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", "0"],
+            ["distributed.cli.dask_worker", "--nthreads", "1"],
+        )
+    ]
+    try:
+        address = None
+        for _ in range(300):  # looks 0.1 s apart
+            with contextlib.suppress(OSError, ValueError):
+                address = json.loads(address_file.read_text())["address"]
+                break
+            time.sleep(0.1)
+        assert address is not None
+        yield processes[0], address
+    finally:
+        for process in processes:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+
+
+def test_a_lost_scheduler_is_one_line_and_resume_continues_in_process(tmp_path, capsys):
+    # Three chunks of queries that plan for their whole 0.03 s each.
+    lines = (MOVINGAI / "arena.map.scen").read_text().splitlines()[: 1 + 3 * CHUNK_QUERIES]
+    scen = tmp_path / "three.scen"
+    scen.write_text("\n".join(lines) + "\n")
+    out = tmp_path / "queries.csv"
+    staging = tmp_path / ".queries.csv.partial"
+    command = ["movingai", str(scen), "--map", str(MOVINGAI / "arena.map"), "--planner",
+               "PRMstar", "--time-limit", "0.03", "--out", str(out)]  # fmt: skip
+    with _external_cluster(tmp_path) as (scheduler, address), ThreadPoolExecutor(1) as pool:
+        kill = pool.submit(lambda: (_when_kept(staging, scheduler), scheduler.kill()))
+        assert main([*command, "--scheduler", address]) == 2
+        kill.result()
+    kept = unfinished_results(staging)
+    assert len(kept) in (CHUNK_QUERIES, 2 * CHUNK_QUERIES)  # whole chunks
+    assert capsys.readouterr().err == (
+        f"gridplan movingai: error: lost the connection to the Dask scheduler at {address} "
+        f"while the tasks ran; the results of {len(kept)} queries are kept in {staging}: the "
+        "same command with --resume continues from there\n"
+    )
+    assert not out.exists()
+    assert main([*command, "--resume"]) == 0  # in this process, without the cluster
+    assert (
+        f"resumed     {len(kept)} of {3 * CHUNK_QUERIES} queries kept from {staging}, "
+        f"{3 * CHUNK_QUERIES - len(kept)} to solve\n"
+    ) in capsys.readouterr().out
+    assert not staging.exists()
+    rows = list(csv.DictReader(out.open()))
+    queries = load_movingai_queries(scen)
+    assert [int(row["line"]) for row in rows] == [query.line for query in queries]
+    by_line = {int(row["line"]): row for row in rows}
+    for line, result in kept:  # as the cluster solved them, not solved again
+        assert by_line[line]["planning_time"] == repr(result.planning_time)
+        assert by_line[line]["length"] == repr(result.length)
+    assert all(row["status"] for row in rows)
 
 
 def test_a_cluster_run_leaves_no_process_of_its_own(scheduler):
@@ -260,10 +503,10 @@ def test_compare_with_workers_writes_the_study_and_nothing_on_stderr(tmp_path):
 def test_ctrl_c_cancels_the_tasks_and_shuts_the_local_cluster_down(tmp_path):
     out = tmp_path / "results"
     run = gridplan_in_terminal(
-        ["compare", "--cases", "case3", "--planners", "RRTstar,RRTConnect", "--runs", "3",
+        ["compare", "--cases", "case3", "--planners", "RRTstar,PRMstar", "--runs", "3",
          "--time-limit", "5", "--out", str(out), "--workers", "2"],
         interrupt_after="2 tasks on 2 workers",
-        delay=3.0,  # the workers load the lab, then RRTstar plans for 15 s
+        delay=3.0,  # the workers load the lab, then each planner plans for 15 s
     )  # fmt: skip
     assert run.returncode == 130, run.output
     shown = [line for line in run.lines() if line.strip()]
