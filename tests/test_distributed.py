@@ -340,13 +340,11 @@ def test_a_killed_study_resumes_with_only_its_missing_tasks(serial, tmp_path, ca
         "settings (--runs: 1 there, 2 here); resume it with the settings it was started "
         "with, or pass --force to start over\n"
     )
-    resumed = subprocess.run(
-        [sys.executable, "-m", "gridplan_ompl.cli", *command, "--resume"],
-        capture_output=True, text=True, timeout=300,
-    )  # fmt: skip
-    assert (resumed.returncode, resumed.stderr) == (0, "")
+    assert main([*command, "--resume"]) == 0
+    resumed = capsys.readouterr()
     ran = 4 - len(kept)
-    assert f"  {len(kept)} tasks kept from the unfinished study, {ran} run now\n" in resumed.stdout
+    assert f"  {len(kept)} tasks kept from the unfinished study, {ran} run now\n" in resumed.out
+    assert resumed.err == ""
     assert not staging.exists()
     # A kept experiment is in the study as its killed run wrote it (times and all).
     for part in kept:
