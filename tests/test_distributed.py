@@ -343,7 +343,7 @@ def test_a_killed_study_resumes_with_only_its_missing_tasks(serial, tmp_path, ca
     assert main([*command, "--resume"]) == 0
     resumed = capsys.readouterr()
     ran = 4 - len(kept)
-    assert f"  {len(kept)} tasks kept from the unfinished study, {ran} run now\n" in resumed.out
+    assert f"\nTasks kept from the unfinished study: {len(kept)}; run now: {ran}\n" in resumed.out
     assert resumed.err == ""
     assert not staging.exists()
     # A kept experiment is in the study as its killed run wrote it (times and all).

@@ -134,9 +134,9 @@ def run(args: argparse.Namespace) -> int:
     table = result.table.read_text()
     summary = table[table.index("| case | planner") : table.index("## Differences")]
     print(summary.rstrip())
-    print(f"\nStudy written to {result.folder} in {time.perf_counter() - started:.0f} s:")
     if args.resume:
-        print(f"  {result.kept} tasks kept from the unfinished study, {result.ran} run now")
+        print(f"\nTasks kept from the unfinished study: {result.kept}; run now: {result.ran}")
+    print(f"\nStudy written to {result.folder} in {time.perf_counter() - started:.0f} s:")
     for path in (*result.logs, result.database, result.table, *result.figures):
         print(f"  {path}")
     print(f"Open the database in Planner Arena: gridplan arena {result.database}")
