@@ -179,9 +179,9 @@ def run_tasks(
     (Dask's allowed-failures counts every task the dead worker held). A failed task (it
     raised, or lost too many workers) does not stop the others: once they have ended,
     GridplanTaskError names the first failed task (in the order of ``tasks``) and why, and
-    the others that failed. A lost scheduler raises
-    GridplanTaskError at once. Leaving early cancels the tasks still to run (one already
-    running on an existing cluster's worker runs to its end there).
+    the others that failed. A lost scheduler raises GridplanTaskError at once. Leaving
+    early cancels the tasks still to run (one already running on an existing cluster's
+    worker runs to its end there).
     """
     from distributed import as_completed
 
@@ -200,23 +200,29 @@ def run_tasks(
             submitted[future] = i
             running.add(future)
 
+    def submit_to_free_threads() -> None:
+        try:
+            submit(worker_slots(client) - running.count())
+        except OSError:  # CommClosedError: the scheduler is gone since the last result
+            raise _lost_scheduler(client) from None
+
     results: list[Any] = [None] * len(tasks)
     failures: list[tuple[int, str, str]] = []  # index, label, why
     try:
-        submit(worker_slots(client))
+        submit_to_free_threads()
         for future in running:
-            index = submitted[future]
-            if future.status == "finished":
+            index = submitted.pop(future)
+            try:
                 results[index] = future.result()
+            except Exception:  # it failed, or lost its worker, or the cluster cancelled it
+                failures.append((index, tasks[index].label, _why(client, future)))
+            else:
                 if on_result is not None:
                     on_result(index, results[index])
-            else:
-                failures.append((index, tasks[index].label, _why(client, future)))
             # Its result lives on a worker until released, and would be computed again
             # if that worker died.
             future.release()
-            del submitted[future]
-            submit(worker_slots(client) - running.count())
+            submit_to_free_threads()
     finally:
         client.cancel(list(submitted))
     if failures:
@@ -228,19 +234,18 @@ def run_tasks(
 
 
 def _why(client: Client, future: Future) -> str:
-    """Why ``future`` did not finish; GridplanTaskError if its scheduler was lost."""
+    """Why ``future`` gave no result; GridplanTaskError if its scheduler was lost."""
     from distributed import KilledWorker
     from distributed.client import FutureCancelledError
 
+    if future.status == "finished":  # done, but its result could not be fetched
+        raise _lost_scheduler(client)
     if future.status == "cancelled":
         try:
             future.result()
         except FutureCancelledError as cancelled:
             if cancelled.reason == "scheduler-connection-lost":
-                raise GridplanTaskError(
-                    f"lost the connection to the Dask scheduler at {client.scheduler.address} "
-                    "while the tasks ran"
-                ) from None
+                raise _lost_scheduler(client) from None
             return f"the cluster cancelled it ({cancelled.reason})"
         return "the cluster cancelled it"
     error = future.exception()
@@ -251,6 +256,13 @@ def _why(client: Client, future: Future) -> str:
             f"{error.last_worker.address})"
         )
     return str(error)
+
+
+def _lost_scheduler(client: Client) -> GridplanTaskError:
+    return GridplanTaskError(
+        f"lost the connection to the Dask scheduler at {client.scheduler.address} while the "
+        "tasks ran"
+    )
 
 
 def _call(function: Callable[..., Any], args: tuple, log_level: ou.LogLevel) -> Any:

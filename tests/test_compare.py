@@ -9,6 +9,7 @@ import sqlite3
 import subprocess
 import sys
 import xml.etree.ElementTree as ElementTree
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -358,7 +359,12 @@ def test_a_study_that_fails_midway_leaves_no_folder_that_looks_complete(tmp_path
     )
     with pytest.raises(RuntimeError, match="disk full"):
         run_study(config, show_progress=False)
-    assert list(tmp_path.iterdir()) == []
+    # Only the staging folder, which keeps the experiments that had run.
+    assert [p.name for p in tmp_path.iterdir()] == [".broken.partial"]
+    monkeypatch.undo()
+    result = run_study(replace(config, resume=True), show_progress=False)
+    assert (result.kept, result.ran) == (2, 0)  # case1, on the study's and the paper's grid
+    assert [p.name for p in tmp_path.iterdir()] == ["broken"]
 
 
 def test_command_line_compare_runs_a_study_and_prints_the_summary(tmp_path):
