@@ -11,7 +11,8 @@ grid). Each fault comes SECONDS (default 20) after the start:
 1. serial: ``run_study`` in this process.
 2. no fault: ``run_study`` on a new LocalCluster of 2 workers, as ``--workers 2`` runs it.
 3. a worker killed: the same, one of the two worker processes killed (SIGKILL) while it
-   runs a task; the tasks it held at that moment are the tasks run again.
+   runs a task (one running RRTstar if there is one: the costliest task to lose); the
+   tasks it held at that moment are the tasks run again.
 4. the client killed, then resumed: ``gridplan compare ... --workers 2`` killed (SIGKILL),
    then the same command with ``--resume``: the time is both commands' together, and the
    tasks kept and run are what the second prints.
@@ -34,6 +35,8 @@ import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+
+from ompl import util as ou
 
 from gridplan_ompl.benchmark import StudyConfig, run_study
 from gridplan_ompl.cluster import Cluster, dask_client
@@ -87,7 +90,10 @@ def timed_worker_kill(out: Path, after: float) -> tuple[float, list[str], Path]:
         study = pool.submit(run_study, config(out, "worker"), False, scheduler)
         time.sleep(max(0.0, after - (time.perf_counter() - started)))
         keys: list[str] = []
-        busy = [(w, keys) for w, keys in client.processing().items() if keys]
+        busy = sorted(
+            ((w, keys) for w, keys in client.processing().items() if keys),
+            key=lambda held: not any(" RRTstar (" in str(key) for key in held[1]),
+        )
         if busy:  # else the study had ended: nothing to kill
             worker, held = busy[0]
             keys = [str(key) for key in held]
@@ -117,6 +123,7 @@ def timed_client_kill(out: Path, after: float) -> tuple[float, str, Path]:
 
 def main() -> None:
     after = float(sys.argv[1]) if len(sys.argv) > 1 else 20.0
+    ou.setLogLevel(ou.LOG_ERROR)  # as gridplan compare does, on the workers too
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder)
         print(f"the lab study: {', '.join(PLANNERS)}, {RUNS} runs of {TIME_LIMIT:g} s; {load()}")

@@ -8,7 +8,13 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from ..errors import GridplanInputError
-from ..queries import ChunkEvent, QueryResult, solve_queries, solve_queries_on
+from ..queries import (
+    CHUNK_QUERIES,
+    ChunkEvent,
+    QueryResult,
+    solve_queries,
+    solve_queries_on,
+)
 from ..staging import digest, resumable, staged_file, unfinished_run_folder
 from ..world import (
     MovingAIQuery,
@@ -80,7 +86,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "killed process, a failed task or a lost scheduler): keep the queries it solved and "
         "solve only the others",
     )
-    add_cluster_options(movingai, "the queries, in contiguous chunks of 20")
+    add_cluster_options(movingai, f"the queries, in contiguous chunks of {CHUNK_QUERIES}")
 
 
 def run(args: argparse.Namespace) -> int:

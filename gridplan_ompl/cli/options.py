@@ -54,8 +54,8 @@ def add_cluster_options(parser: argparse.ArgumentParser, work: str) -> None:
         type=int,
         metavar="N",
         help=f"run {work} on N new Dask worker processes on this machine (needs the dask "
-        "extra; default: in this process); a task whose worker dies runs again on a new "
-        f"one, {ALLOWED_FAILURES} times at most (Dask's allowed-failures)",
+        "extra; default: in this process); a task whose worker dies runs again on another, "
+        f"{ALLOWED_FAILURES} times at most (Dask's allowed-failures)",
     )
     where.add_argument(
         "--scheduler",
