@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import contextlib
 import csv
-import ctypes
 import functools
 import json
 import os
@@ -28,7 +27,6 @@ from pathlib import Path
 import numpy as np
 import psutil
 import pytest
-from distributed import WorkerPlugin
 
 from gridplan_ompl.benchmark import PLANNER_FACTORIES, StudyConfig, run_study
 from gridplan_ompl.benchmark.study import Experiment, run_experiment_task
@@ -42,11 +40,12 @@ from gridplan_ompl.cluster import (
     run_tasks,
 )
 from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
-from gridplan_ompl.planners import GridAStar, ModifiedAStar
+from gridplan_ompl.planners import ModifiedAStar
 from gridplan_ompl.queries import CHUNK_QUERIES, solve_queries, solve_queries_on
 from gridplan_ompl.staging import unfinished_results
 from gridplan_ompl.world import load_movingai_map, load_movingai_queries
 
+from .faults import PlannerOnWorkers, crash, grid_a_star_named_crash
 from .terminal import gridplan_in_terminal
 
 MOVINGAI = Path(__file__).parent / "data" / "movingai"
@@ -58,11 +57,14 @@ RESULT_COLUMNS = (
     "solution_segments",
 )  # fmt: skip
 NUMBER = re.compile(r"[-+]?(0x[0-9a-f]+|\d+(\.\d*)?(e[-+]?\d+)?)")
+# A map the fault tests plan on: loaded and checked in no time, so their time goes to
+# the faults; its scenarios are named by line.
+ARENA = {"world": MOVINGAI / "arena.map", "scenarios": MOVINGAI / "arena.map.scen"}
 # The study the fault tests break: a deterministic grid planner and RRTstar, which plans
-# for its whole second (4 experiments in-process, 6 tasks on a cluster).
+# for its whole second, on two queries (2 experiments in-process, 4 tasks on a cluster).
 FAULTS = {
-    "name": "faults", "cases": ("case2", "case3"), "planners": ("ModifiedAStar", "RRTstar"),
-    "runs": 1, "time_limit": 1.0,
+    "name": "faults", "cases": ("2", "3"), "planners": ("ModifiedAStar", "RRTstar"),
+    "runs": 1, "time_limit": 1.0, **ARENA,
 }  # fmt: skip
 
 
@@ -114,7 +116,7 @@ def _assert_rows_as_serial(study, serial) -> None:
     def of(planner_name: str, table: list[tuple]) -> list[tuple]:
         return [row for row in table if row[planner] == f"geometric_{planner_name}"]
 
-    assert len(of("ModifiedAStar", rows)) == 4  # 2 cases x 2 grids x 1 run
+    assert len(of("ModifiedAStar", rows)) == 2  # 2 cases x 1 run
     assert of("ModifiedAStar", rows) == of("ModifiedAStar", reference)
     assert [row[: planner + 1] for row in of("RRTstar", rows)] == [
         row[: planner + 1] for row in of("RRTstar", reference)
@@ -125,37 +127,6 @@ def _assert_rows_as_serial(study, serial) -> None:
 def _rrtstar(keys: list) -> bool:
     """Is one of these task keys an RRTstar task's?"""
     return any(" RRTstar (" in str(key) for key in keys)
-
-
-def _crash(record: Path, si, resolution: float):
-    """A planner factory that crashes the process, as a segfault inside OMPL would: it
-    notes the attempt in ``record`` first."""
-    with record.open("a") as file:
-        file.write(f"{os.getpid()}\n")
-    ctypes.string_at(0)  # reads address 0: SIGSEGV
-
-
-def _grid_a_star(si, resolution: float):
-    """GridAStar under the name Crash."""
-    planner = GridAStar(si, resolution=resolution)
-    planner.setName("Crash")
-    return planner
-
-
-class _PlannerOnWorkers(WorkerPlugin):
-    """A planner factory in PLANNER_FACTORIES on every worker, those that nannies start
-    later included, as a newer version of the package would have it."""
-
-    name = "planner-on-workers"
-
-    def __init__(self, planner: str, factory) -> None:
-        self.planner, self.factory = planner, factory
-
-    def setup(self, worker) -> None:
-        PLANNER_FACTORIES[self.planner] = self.factory
-
-    def teardown(self, worker) -> None:
-        PLANNER_FACTORIES.pop(self.planner, None)
 
 
 def _shape(log: Path) -> list[str]:
@@ -279,7 +250,7 @@ def test_a_worker_killed_mid_task_costs_only_that_task(client, scheduler, serial
         os.kill(workers[planning[0]], signal.SIGKILL)
         result = study.result(timeout=120)
     # The killed task ran again on another worker, and nothing else was lost.
-    assert (result.kept, result.ran) == (0, 6)
+    assert (result.kept, result.ran) == (0, 4)
     _assert_rows_as_serial(result, serial)
     client.wait_for_workers(2, timeout=30)  # the nanny starts a new one
 
@@ -288,39 +259,40 @@ def test_a_task_that_crashes_every_worker_is_reported_and_the_rest_kept(
     client, scheduler, tmp_path, monkeypatch
 ):
     crashes = tmp_path / "crashes"
-    crashing = functools.partial(_crash, crashes)
+    crashing = functools.partial(crash, crashes)
     # The study's names are checked here; the planner is made on the workers.
     monkeypatch.setitem(PLANNER_FACTORIES, "Crash", crashing)
-    config = _config(tmp_path, cases=("case3",), planners=("JumpAStar", "Crash"), runs=1)
-    client.register_plugin(_PlannerOnWorkers("Crash", crashing))
+    config = _config(tmp_path, cases=("2",), planners=("JumpAStar", "Crash"), runs=1, **ARENA)
+    client.register_plugin(PlannerOnWorkers("Crash", crashing))
     try:
         with pytest.raises(GridplanTaskError) as raised:
             run_study(config, show_progress=False, cluster=scheduler)
         # The same study once Crash plans: only its task is missing.
-        client.register_plugin(_PlannerOnWorkers("Crash", _grid_a_star))
-        monkeypatch.setitem(PLANNER_FACTORIES, "Crash", _grid_a_star)
+        client.register_plugin(PlannerOnWorkers("Crash", grid_a_star_named_crash))
+        monkeypatch.setitem(PLANNER_FACTORIES, "Crash", grid_a_star_named_crash)
         resumed = run_study(replace(config, resume=True), show_progress=False, cluster=scheduler)
     finally:
-        client.unregister_worker_plugin(_PlannerOnWorkers.name)
+        client.unregister_worker_plugin(PlannerOnWorkers.name)
     attempts = ALLOWED_FAILURES + 1
     assert crashes.read_text().count("\n") == attempts  # each attempt's worker died
     staging = re.escape(str(tmp_path / ".small.partial"))
     assert re.fullmatch(
-        rf"task 'case3 Crash' failed: the worker running it died on each of its {attempts} "
+        rf"task '2 Crash' failed: the worker running it died on each of its {attempts} "
         rf"attempts \(Dask's allowed-failures is {ALLOWED_FAILURES}; the last was "
-        rf"tcp://127\.0\.0\.1:\d+\); the results of 2 tasks are kept in {staging}: the same "
+        rf"tcp://127\.0\.0\.1:\d+\); the results of 1 task are kept in {staging}: the same "
         r"command with --resume continues from there",
         str(raised.value),
     )
-    assert (resumed.kept, resumed.ran) == (2, 1)
+    assert (resumed.kept, resumed.ran) == (1, 1)
     client.wait_for_workers(2, timeout=30)
 
 
 def test_a_killed_study_resumes_with_only_its_missing_tasks(serial, tmp_path, capsys):
     command = [
-        "compare", "--cases", ",".join(FAULTS["cases"]), "--planners",
-        ",".join(FAULTS["planners"]), "--runs", "1", "--time-limit", "1", "--out",
-        str(tmp_path), "--name", "faults", "--no-progress",
+        "compare", "--world", str(ARENA["world"]), "--scenarios", str(ARENA["scenarios"]),
+        "--cases", ",".join(FAULTS["cases"]), "--planners", ",".join(FAULTS["planners"]),
+        "--runs", "1", "--time-limit", "1", "--out", str(tmp_path), "--name", "faults",
+        "--no-progress",
     ]  # fmt: skip
     staging = tmp_path / ".faults.partial"
     killed = subprocess.Popen(
@@ -330,10 +302,10 @@ def test_a_killed_study_resumes_with_only_its_missing_tasks(serial, tmp_path, ca
         start_new_session=True,
     )
     _when_kept(staging, killed)
-    killed.kill()  # SIGKILL, mid-study: its first experiment is kept, 3 are still to run
+    killed.kill()  # SIGKILL, mid-study: its first experiment is kept, the other to run
     killed.wait()
     kept = unfinished_results(staging)
-    assert 1 <= len(kept) < 4
+    assert len(kept) == 1
     assert main([*command, "--resume", "--runs", "2"]) == 2
     assert capsys.readouterr().err == (
         f"gridplan compare: error: folder {staging} holds an unfinished run of other "
@@ -342,7 +314,7 @@ def test_a_killed_study_resumes_with_only_its_missing_tasks(serial, tmp_path, ca
     )
     assert main([*command, "--resume"]) == 0
     resumed = capsys.readouterr()
-    ran = 4 - len(kept)
+    ran = 2 - len(kept)
     assert f"\nTasks kept from the unfinished study: {len(kept)}; run now: {ran}\n" in resumed.out
     assert resumed.err == ""
     assert not staging.exists()
