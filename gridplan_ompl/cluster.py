@@ -4,14 +4,19 @@ or an existing cluster, through its scheduler.
 Dask is an optional extra, imported only once a cluster is asked for: the default
 in-process runs never load it. A task is a module-level function and arguments that
 pickle (file paths, names, numbers: never OMPL objects); each worker imports this package
-and builds its own OMPL objects. A task that raises, or whose worker dies, ends the run
-with a one-line GridplanTaskError naming it. Leaving ``dask_client`` in any way (an error,
-Ctrl-C) cancels the tasks still to run and shuts a LocalCluster down with its processes.
+and builds its own OMPL objects. A worker that dies costs the task it was running: its
+nanny starts a new worker, and Dask runs the task again, up to its scheduler's
+``allowed-failures`` times (ALLOWED_FAILURES on a LocalCluster). A task that raises, or
+that has lost that many workers and one more, is reported once the others have ended, as
+a one-line GridplanTaskError naming it; a lost scheduler ends the run at once, with one
+too. Leaving ``dask_client`` in any way (an error, Ctrl-C) cancels the tasks still to run
+and shuts a LocalCluster down with its processes.
 """
 
 from __future__ import annotations
 
 import contextlib
+import itertools
 import logging
 import os
 import signal
@@ -31,6 +36,19 @@ if TYPE_CHECKING:
 
 # Seconds to wait for an existing scheduler to answer: a wrong address fails fast.
 CONNECT_TIMEOUT = 5.0
+# How often a task on a LocalCluster may lose its worker and still be run again (Dask's
+# distributed.scheduler.allowed-failures, and its default): the next loss reports it.
+ALLOWED_FAILURES = 3
+# Dask's settings while a LocalCluster runs. Its nannies restart a worker that dies; but
+# Dask would also close a nanny for good once its worker has been missing for 15 s after a
+# loss, which a task that crashes its workers again and again makes likely (a worker may
+# take seconds to start again on a busy machine): the cluster then shrinks, and with no
+# worker left the run waits for ever. So that never happens within a run; and should every
+# worker be gone all the same, a task that waits a minute for one fails.
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.deploy.lost-worker-timeout": "365d",
+    "distributed.scheduler.no-workers-timeout": "60s",
+}
 
 
 @dataclass(frozen=True)
@@ -69,40 +87,65 @@ def dask_client(cluster: Cluster) -> Iterator[Client]:
     """A Dask client of ``cluster``: a new LocalCluster, shut down at the end of the block,
     or the scheduler at its address (GridplanInputError when it cannot be reached)."""
     try:
+        import dask
         import distributed
     except ImportError:
         raise GridplanInputError(
             "running on Dask needs the dask extra: pip install 'gridplan-ompl[dask]'"
         ) from None
-    with contextlib.ExitStack() as stack:
-        if cluster.scheduler is not None:
-            client = _connect(distributed, cluster.scheduler)
-        else:
-            local = stack.enter_context(
-                distributed.LocalCluster(
-                    n_workers=cluster.workers,
-                    # One task per process: OMPL and numba want a process of their own,
-                    # and a planner's times must not share one with another task.
-                    threads_per_worker=1,
-                    processes=True,
-                    host="127.0.0.1",  # this machine's own cluster listens on loopback only
-                    dashboard_address=None,
-                    # Failures are reported as one line; Dask's own log would repeat them.
-                    silence_logs=logging.CRITICAL,
-                    scheduler_kwargs={
-                        # A worker that dies fails its task at once, rather than being
-                        # retried (a task that crashes its worker would crash them all).
-                        "allowed_failures": 0,
-                        # The scheduler's HTTP routes (health, metrics) on any free port,
-                        # not on the dashboard's 8787 that another cluster may hold.
-                        "dashboard_address": "127.0.0.1:0",
-                    },
-                    preload=[__name__],  # dask_setup and dask_teardown below
-                )
-            )
-            client = distributed.Client(local, set_as_default=False)
-        stack.callback(client.close)
-        yield client
+    # Failures are reported as one line; Dask would log them with their tracebacks (its
+    # client through a logger of its own).
+    handlers = [
+        handler
+        for name in ("distributed", "distributed.client")
+        for handler in logging.getLogger(name).handlers
+    ]
+    levels = [handler.level for handler in handlers]
+    lost = False
+    try:
+        for handler in handlers:
+            handler.setLevel(logging.CRITICAL)
+        with contextlib.ExitStack() as stack:
+            if cluster.scheduler is not None:
+                client = _connect(distributed, cluster.scheduler)
+            else:
+                stack.enter_context(dask.config.set(LOCAL_CLUSTER_CONFIG))
+                local = stack.enter_context(_local_cluster(cluster))
+                client = distributed.Client(local, set_as_default=False)
+            stack.callback(client.close)
+            try:
+                yield client
+            finally:
+                # A client that lost its scheduler goes on trying to reconnect, and logs
+                # that it stopped once it is closed: Dask's logs stay quiet then.
+                lost = client.status != "running"
+    finally:
+        if not lost:
+            for handler, level in zip(handlers, levels, strict=True):
+                handler.setLevel(level)
+
+
+def _local_cluster(cluster: Cluster) -> Any:
+    """A LocalCluster of ``cluster.workers`` processes on this machine."""
+    import distributed
+
+    return distributed.LocalCluster(
+        n_workers=cluster.workers,
+        # One task per process: OMPL and numba want a process of their own, and a
+        # planner's times must not share one with another task.
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",  # this machine's own cluster listens on loopback only
+        dashboard_address=None,
+        silence_logs=logging.CRITICAL,  # its scheduler's and nannies' logs, as above
+        scheduler_kwargs={
+            "allowed_failures": ALLOWED_FAILURES,
+            # The scheduler's HTTP routes (health, metrics) on any free port, not on the
+            # dashboard's 8787 that another cluster may hold.
+            "dashboard_address": "127.0.0.1:0",
+        },
+        preload=[__name__],  # dask_setup and dask_teardown below
+    )
 
 
 def _connect(distributed: Any, address: str) -> Client:
@@ -129,42 +172,97 @@ def run_tasks(
     on_result: Callable[[int, Any], None] | None = None,
 ) -> list[Any]:
     """Every task's result, in the order of ``tasks``; ``on_result(index, result)`` is
-    called as each arrives. The first failure raises GridplanTaskError and cancels the rest
-    (a task already running on an existing cluster's worker runs to its end there)."""
+    called as each arrives.
+
+    Tasks are handed to the cluster only as it has threads free for them, so that a
+    worker holds just the task it runs: when it dies, that task alone counts the loss
+    (Dask's allowed-failures counts every task the dead worker held). A failed task (it
+    raised, or lost too many workers) does not stop the others: once they have ended,
+    GridplanTaskError names the first failed task (in the order of ``tasks``) and why, and
+    the others that failed. A lost scheduler raises GridplanTaskError at once. Leaving
+    early cancels the tasks still to run (one already running on an existing cluster's
+    worker runs to its end there).
+    """
     from distributed import as_completed
 
     run = uuid.uuid4().hex[:8]
     log_level = ou.getLogLevel()  # the workers log what this process would
-    futures = [
-        client.submit(
-            _call, task.function, task.args, log_level, key=f"{task.label} ({run}:{i})", pure=False
-        )
-        for i, task in enumerate(tasks)
-    ]
-    position = {future.key: i for i, future in enumerate(futures)}
+    waiting = iter(enumerate(tasks))
+    submitted: dict[Future, int] = {}  # a future not yet done with: its task's index
+    running = as_completed(loop=client.loop)
+
+    def submit(count: int) -> None:
+        for i, task in itertools.islice(waiting, count):
+            future = client.submit(
+                _call, task.function, task.args, log_level, key=f"{task.label} ({run}:{i})",
+                pure=False,
+            )  # fmt: skip
+            submitted[future] = i
+            running.add(future)
+
+    def submit_to_free_threads() -> None:
+        try:
+            submit(worker_slots(client) - running.count())
+        except OSError:  # CommClosedError: the scheduler is gone since the last result
+            raise _lost_scheduler(client) from None
+
     results: list[Any] = [None] * len(tasks)
+    failures: list[tuple[int, str, str]] = []  # index, label, why
     try:
-        for future in as_completed(futures, loop=client.loop):
-            index = position[future.key]
-            if future.status != "finished":
-                raise GridplanTaskError(f"task {tasks[index].label!r} failed: {_why(future)}")
-            results[index] = future.result()
-            if on_result is not None:
-                on_result(index, results[index])
+        submit_to_free_threads()
+        for future in running:
+            index = submitted.pop(future)
+            try:
+                results[index] = future.result()
+            except Exception:  # it failed, or lost its worker, or the cluster cancelled it
+                failures.append((index, tasks[index].label, _why(client, future)))
+            else:
+                if on_result is not None:
+                    on_result(index, results[index])
+            # Its result lives on a worker until released, and would be computed again
+            # if that worker died.
+            future.release()
+            submit_to_free_threads()
     finally:
-        client.cancel(futures)
+        client.cancel(list(submitted))
+    if failures:
+        failures.sort(key=lambda failure: failure[0])  # in the tasks' order
+        (_, label, why), others = failures[0], [repr(label) for _, label, _ in failures[1:]]
+        more = f" ({len(others)} more failed: {', '.join(others)})" if others else ""
+        raise GridplanTaskError(f"task {label!r} failed: {why}{more}")
     return results
 
 
-def _why(future: Future) -> str:
+def _why(client: Client, future: Future) -> str:
+    """Why ``future`` gave no result; GridplanTaskError if its scheduler was lost."""
     from distributed import KilledWorker
+    from distributed.client import FutureCancelledError
 
+    if future.status == "finished":  # done, but its result could not be fetched
+        raise _lost_scheduler(client)
     if future.status == "cancelled":
-        return "the cluster cancelled it (its scheduler restarted or lost it)"
+        try:
+            future.result()
+        except FutureCancelledError as cancelled:
+            if cancelled.reason == "scheduler-connection-lost":
+                raise _lost_scheduler(client) from None
+            return f"the cluster cancelled it ({cancelled.reason})"
+        return "the cluster cancelled it"
     error = future.exception()
     if isinstance(error, KilledWorker):
-        return f"its worker {error.last_worker.address} died while running it"
+        return (
+            f"the worker running it died on each of its {error.allowed_failures + 1} attempts "
+            f"(Dask's allowed-failures is {error.allowed_failures}; the last was "
+            f"{error.last_worker.address})"
+        )
     return str(error)
+
+
+def _lost_scheduler(client: Client) -> GridplanTaskError:
+    return GridplanTaskError(
+        f"lost the connection to the Dask scheduler at {client.scheduler.address} while the "
+        "tasks ran"
+    )
 
 
 def _call(function: Callable[..., Any], args: tuple, log_level: ou.LogLevel) -> Any:

@@ -77,7 +77,19 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         action="store_true",
         help="a short study (2 runs of 1 s each) for a first look, under a minute",
     )
-    compare.add_argument("--force", action="store_true", help="replace an existing study folder")
+    compare.add_argument(
+        "--force",
+        action="store_true",
+        help="replace an existing study folder (and, without --resume, start over from an "
+        "unfinished study's staging folder)",
+    )
+    compare.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the unfinished study of the same options in OUT/.NAME.partial (left by "
+        "Ctrl-C, a killed process, a failed task or a lost scheduler): keep the tasks it "
+        "finished and run only the missing ones",
+    )
     compare.add_argument(
         "--simulate",
         action="store_true",
@@ -115,12 +127,15 @@ def run(args: argparse.Namespace) -> int:
         scenarios=args.scenarios,
         allow_unknown=args.allow_unknown,
         simulate=args.simulate,
+        resume=args.resume,
     )
     started = time.perf_counter()
     result = run_study(config, show_progress=not args.no_progress, cluster=cluster)
     table = result.table.read_text()
     summary = table[table.index("| case | planner") : table.index("## Differences")]
     print(summary.rstrip())
+    if args.resume:
+        print(f"\nTasks kept from the unfinished study: {result.kept}; run now: {result.ran}")
     print(f"\nStudy written to {result.folder} in {time.perf_counter() - started:.0f} s:")
     for path in (*result.logs, result.database, result.table, *result.figures):
         print(f"  {path}")
