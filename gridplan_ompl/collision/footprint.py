@@ -251,7 +251,6 @@ def _segment_distance2(ax, ay, bx, by, x, y):
     return qx * qx + qy * qy
 
 
-
 @numba.njit(cache=True)
 def _nearest2(vertices, counts, boxes, bucket_start, bucket_items, bucket, x, y, cap2, stop2):
     """Least squared distance from (x, y) to the polygons of ``bucket``, at most ``cap2``;
@@ -284,7 +283,6 @@ def _nearest2(vertices, counts, boxes, bucket_start, bucket_items, bucket, x, y,
         if best2 < stop2:
             return best2
     return best2
-
 
 
 @numba.njit(cache=True)
@@ -320,7 +318,6 @@ def _surface_radii(
         )  # fmt: skip
         out[k] = -math.inf if inner2 < touch2 else math.nan
     return out
-
 
 
 def surface_radii(

@@ -55,7 +55,6 @@ def _exclude_inside(points, radii, inside, origin, spacing):
             radii[k] = -math.inf
 
 
-
 def build_section_raster(
     mesh: TriangleMesh,
     component_labels: np.ndarray,
