@@ -220,6 +220,7 @@ def heap_invariants(state: search.SearchState) -> None:
     nodes = arrays.heap_node[:size]
     np.testing.assert_array_equal(arrays.position[nodes], np.arange(size))
     generated = arrays.generated_nodes[: state.generated]
+    assert arrays.seen[generated].all() and arrays.seen.sum() == len(generated)
     outside = np.setdiff1d(generated, nodes)
     np.testing.assert_array_equal(arrays.position[outside], -1)
     f, h, seq = arrays.heap_key[:size].T
@@ -266,17 +267,19 @@ def test_the_open_list_stays_a_heap_indexed_by_position_after_every_expansion():
 
 def test_search_arrays_have_the_types_the_compiled_loop_is_cached_for():
     """One compiled (and cached) search loop serves every planner: arrays of other types
-    would make numba compile another. They also set the memory per node: 57 bytes."""
+    would make numba compile another. They also set the memory per node, 58 bytes, paid
+    only for the nodes a search reaches (the arrays start untouched)."""
     state = search.SearchState(10)
     dtypes = [array.dtype for array in state.arrays]
     assert dtypes == [
-        np.float64, np.int64, np.bool_, np.int32, np.int32, np.float64, np.int32, np.int32,
-        np.int64,
+        np.float64, np.int64, np.bool_, np.bool_, np.int32, np.int32, np.float64, np.int32,
+        np.int32, np.int64,
     ]  # fmt: skip
-    assert [array.shape for array in state.arrays] == [(10,)] * 5 + [(10, 3)] + [(10,)] * 2 + [(5,)]
-    assert sum(array.nbytes for array in state.arrays[:-1]) == 57 * 10
+    assert [array.shape for array in state.arrays] == [(10,)] * 6 + [(10, 3)] + [(10,)] * 2 + [(5,)]
+    assert sum(array.nbytes for array in state.arrays[:-1]) == 58 * 10
+    # Nothing is seen yet: g and parent read as a fresh search's.
     assert np.isinf(state.g).all() and (state.parent == -1).all() and not state.closed.any()
-    assert (state.arrays.position == -1).all() and not state.counters.any()
+    assert not state.arrays.seen.any() and not state.counters.any()
 
 
 def test_a_reset_search_leaves_the_arrays_of_a_fresh_one():
@@ -291,8 +294,7 @@ def test_a_reset_search_leaves_the_arrays_of_a_fresh_one():
     near = cells[len(cells) // 2], cells[len(cells) // 2 + 3]
     run(reused, *near, 10**6)
     run(fresh, *near, 10**6)
-    for name in ("g", "parent", "closed", "position"):
-        np.testing.assert_array_equal(
-            getattr(reused.arrays, name), getattr(fresh.arrays, name), name
-        )
+    for name in ("g", "parent", "closed"):
+        np.testing.assert_array_equal(getattr(reused, name), getattr(fresh, name), name)
+    np.testing.assert_array_equal(reused.arrays.seen, fresh.arrays.seen)
     assert reused.expanded == fresh.expanded and reused.generated == fresh.generated

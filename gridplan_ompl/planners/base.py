@@ -143,7 +143,7 @@ class GridPlanner(ob.Planner):
         """The path's nodes from the start to ``goal`` once the search has reached it: the
         chain of parents. Planners whose parents are not adjacent cells, or are not final
         when the goal is reached, refine it here."""
-        return search.trace_path(state.parent, goal)
+        return search.trace_path(state.arrays.parent, goal)
 
     # OMPL protocol --------------------------------------------------------------------
 

@@ -289,4 +289,5 @@ class JumpPointSearch(ModifiedAStar):
         self, graph: SearchGraph, state: search.SearchState, goal: int
     ) -> np.ndarray:
         """The jump points' path as single cell moves."""
-        return cells_between(search.trace_path(state.parent, goal), graph.spec.shape[1])
+        jump_points = search.trace_path(state.arrays.parent, goal)
+        return cells_between(jump_points, graph.spec.shape[1])

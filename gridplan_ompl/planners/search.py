@@ -24,9 +24,11 @@ node.
 
 The search is resumable: each call expands at most ``budget`` nodes and keeps everything
 in the arrays, so the Python side can poll OMPL's termination condition between calls.
-The arrays are reused from one search to the next: after ``SearchState.reset``, the
-kernel's first call restores only the entries the last search wrote (those of the nodes
-it generated, which it lists), not the whole grid.
+A node's g, parent and heap slot mean something only once it is ``seen`` (generated):
+the arrays are allocated untouched, so a search on a grid of millions of cells pays, in
+time and in memory, only for the nodes it reaches. They are reused from one search to
+the next: after ``SearchState.reset``, the kernel's first call clears only the marks of
+the nodes the last search generated (which it lists), not the whole grid.
 
 The heap helpers are module functions inlined into the loop (``inline="always"``), not
 closures: numba 0.68's closure inlining drops stores into arrays unpacked from a tuple
@@ -113,13 +115,16 @@ class Query(NamedTuple):
 
 
 class SearchArrays(NamedTuple):
-    """The arrays of one search: ``heap_key[slot]`` is (f, h, -generation number) of the
-    node in heap ``slot``; ``counters`` is indexed by HEAP_SIZE ... NEEDED."""
+    """The arrays of one search: ``g``, ``parent`` and ``position`` (heap slot, -1 once
+    expanded) are a node's only where ``seen`` is set; ``heap_key[slot]`` is (f, h,
+    -generation number) of the node in heap ``slot``; ``counters`` is indexed by
+    HEAP_SIZE ... NEEDED."""
 
     g: np.ndarray
     parent: np.ndarray
     closed: np.ndarray
-    position: np.ndarray  # heap slot of each node, or -1
+    seen: np.ndarray
+    position: np.ndarray
     heap_node: np.ndarray
     heap_key: np.ndarray
     generated_nodes: np.ndarray
@@ -145,7 +150,8 @@ _SAMPLE_GRAPH = Graph(
     np.zeros(8, np.int64), np.zeros(8), 1,
 )  # fmt: skip
 _SAMPLE_SEARCH = SearchArrays(
-    np.zeros(1), np.zeros(1, np.int64), np.zeros(1, np.bool_), np.zeros(1, np.int32),
+    np.zeros(1), np.zeros(1, np.int64), np.zeros(1, np.bool_), np.zeros(1, np.bool_),
+    np.zeros(1, np.int32),
     np.zeros(1, np.int32), np.zeros((1, 3)), np.zeros(1, np.int32), np.zeros(1, np.int32),
     np.zeros(5, np.int64),
 )  # fmt: skip
@@ -154,10 +160,10 @@ _SAMPLE_OFFERS = Offers(np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1
 # rule(current, graph, query, state, offers) writes up to MAX_OFFERS offers into
 # ``offers`` and returns how many, or -(m + 1) when it must read node m, which is not
 # ready. ``state`` is the SearchArrays: ``state.g`` and ``state.parent`` may be read
-# (any-angle rules look at the parent) or, for the node being expanded, corrected;
-# ``state.closed`` says which nodes were expanded (``current`` is not closed yet while
-# the rule runs). A rule that returns -(m + 1) runs again on the same node once m is
-# ready, so what it corrected before must stay correct.
+# (any-angle rules look at the parent) or, for the node being expanded, corrected, but
+# only for nodes seen; ``state.closed`` says which nodes were expanded (``current`` is
+# not closed yet while the rule runs). A rule that returns -(m + 1) runs again on the
+# same node once m is ready, so what it corrected before must stay correct.
 EXPANSION_RULE = types.int64(
     types.int64,
     _record_type(_SAMPLE_GRAPH),
@@ -203,15 +209,16 @@ def expansion_rule(function: Callable) -> ExpansionRule:
 
 class SearchState:
     """The arrays of one search (``arrays``), kept between calls of the kernel and reused
-    by later searches. The heap arrays and the node lists are allocated untouched (zero
-    pages), so only the part a search uses takes memory."""
+    by later searches. They are allocated untouched (zero pages, or not even those), so
+    only the part a search uses takes memory."""
 
     def __init__(self, node_count: int) -> None:
         self.arrays = SearchArrays(
-            g=np.full(node_count, np.inf),
-            parent=np.full(node_count, -1, dtype=np.int64),
+            g=np.empty(node_count),
+            parent=np.empty(node_count, dtype=np.int64),
             closed=np.zeros(node_count, dtype=np.bool_),
-            position=np.full(node_count, -1, dtype=np.int32),
+            seen=np.zeros(node_count, dtype=np.bool_),
+            position=np.empty(node_count, dtype=np.int32),
             heap_node=np.zeros(node_count, dtype=np.int32),
             heap_key=np.zeros((node_count, 3)),
             generated_nodes=np.zeros(node_count, dtype=np.int32),
@@ -221,11 +228,13 @@ class SearchState:
 
     @property
     def g(self) -> np.ndarray:
-        return self.arrays.g
+        """Each node's g (inf where not seen), a copy."""
+        return np.where(self.arrays.seen, self.arrays.g, np.inf)
 
     @property
     def parent(self) -> np.ndarray:
-        return self.arrays.parent
+        """Each node's parent (-1 where not seen), a copy."""
+        return np.where(self.arrays.seen, self.arrays.parent, -1)
 
     @property
     def closed(self) -> np.ndarray:
@@ -365,7 +374,13 @@ def search_kernel(rule, graph, query, search, budget):
     The counters live in locals while the loop runs, so that stores into the arrays do
     not make the compiler reload them.
     """
-    g, parent, closed, position, heap_node, key, generated_nodes, expanded_order, counters = search
+    g, parent, closed, seen, position = (
+        search.g, search.parent, search.closed, search.seen, search.position
+    )  # fmt: skip
+    heap_node, key, generated_nodes, expanded_order, counters = (
+        search.heap_node, search.heap_key, search.generated_nodes, search.expanded_order,
+        search.counters,
+    )  # fmt: skip
     moves, ready, offsets, costs, ny = (
         graph.moves, graph.ready, graph.offsets, graph.costs, graph.ny
     )  # fmt: skip
@@ -381,10 +396,9 @@ def search_kernel(rule, graph, query, search, budget):
     if generations == 0:
         for k in range(generated):
             node = generated_nodes[k]
-            g[_u(node)] = np.inf
-            parent[_u(node)] = -1
+            seen[_u(node)] = False
             closed[_u(node)] = False
-            position[_u(node)] = -1
+        seen[_u(start)] = True
         g[_u(start)] = 0.0
         parent[_u(start)] = start
         generated_nodes[0] = start
@@ -432,18 +446,20 @@ def search_kernel(rule, graph, query, search, budget):
         for k in range(count):
             node, via = out_node[k], out_via[k]
             candidate = g[_u(via)] + out_cost[k]
-            if closed[_u(node)] or candidate >= g[_u(node)] - _F_TIE:
+            known = seen[_u(node)]
+            if closed[_u(node)] or (known and candidate >= g[_u(node)] - _F_TIE):
                 continue
             g[_u(node)] = candidate
             parent[_u(node)] = via
-            slot = position[_u(node)]
-            if slot < 0:
+            if not known:
+                seen[_u(node)] = True
                 slot = size
                 size += 1
                 generated_nodes[_u(generated)] = node
                 generated += 1
                 h = _heuristic(node, ny, query)
             else:  # a lower g for a node in the heap: its h is there already
+                slot = position[_u(node)]
                 h = key[_u(slot), _H]
             _sift_up(heap_node, position, key, slot, node, candidate + h, h, float(-generations))
             generations += 1

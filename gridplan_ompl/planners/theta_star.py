@@ -244,7 +244,7 @@ class ThetaStar(ModifiedAStar):
             checked = set_vertex(goal, graph.arrays, state.arrays)
             if checked < 0:
                 raise NotReady(-checked - 1)
-        nodes = search.trace_path(state.parent, goal)
+        nodes = search.trace_path(state.arrays.parent, goal)
         si = self.getSpaceInformation()
         centres = graph.spec.node_centres(nodes)
         valid = motions_valid(si, centres[:-1], centres[1:])
