@@ -7,14 +7,16 @@ import re
 import sqlite3
 from pathlib import Path
 
+import numpy as np
 import pytest
 from ompl import tools as ot
 
 from gridplan_ompl import load_world, make_setup
 from gridplan_ompl.benchmark import run_benchmark
-from gridplan_ompl.benchmark.logs import merge_logs
+from gridplan_ompl.benchmark.logs import merge_logs, with_status_names
 from gridplan_ompl.benchmark.planners import make_planner
-from gridplan_ompl.world import load_movingai_queries
+from gridplan_ompl.world import OccupancyWorld, load_movingai_queries
+from gridplan_ompl.world.occupancy import OCCUPIED
 
 MOVINGAI = Path(__file__).parent / "data" / "movingai"
 PLANNERS = ("ModifiedAStar", "JumpAStar", "JumpPointSearch")
@@ -83,3 +85,35 @@ def test_logs_of_different_experiments_are_refused(tmp_path):
         merge_logs([first, other])
     with pytest.raises(ValueError, match="expected 'Running on '"):
         merge_logs([first.replace("Running on", "Runing on")])
+
+
+def test_every_status_is_named_in_the_log_and_its_database(tmp_path):
+    """OMPL writes "Unknown status" for ABORT and INFEASIBLE; a named log says what they
+    are, and Planner Arena's database reads the names from it."""
+    cells = np.zeros((12, 6), dtype=np.int8)
+    cells[6, :] = OCCUPIED  # a wall across: the two halves are not joined
+    world = OccupancyWorld(cells, (0.0, 0.0), 1.0, point_robot=True, name="halves")
+    ss = make_setup(start=(2.5, 2.5), goal=(9.5, 2.5), world=world)
+    benchmark = ot.Benchmark(ss, "halves infeasible")
+    benchmark.addPlanner(make_planner("ModifiedAStar", ss.getSpaceInformation(), 1.0))
+    request = ot.Request(5.0, 1024.0, 1)
+    request.displayProgress = False
+    request.saveConsoleOutput = False
+    run_benchmark(benchmark, request)
+    log = tmp_path / "infeasible.log"
+    benchmark.saveResultsToFile(str(log))
+    raw = log.read_text()
+    assert "|Crash|Unknown status|Unknown status" in raw  # OMPL's own
+    log.write_text(with_status_names(raw))
+    assert (
+        "status|Unknown status|Invalid start|Invalid goal|Unrecognized goal type|Timeout|"
+        in log.read_text()
+    )
+    database = tmp_path / "infeasible.db"
+    ot.readBenchmarkLog(str(database), [str(log)], False)
+    with sqlite3.connect(database) as db:
+        (status,) = db.execute(
+            "SELECT enums.description FROM runs JOIN enums ON enums.name = 'status' "
+            "AND enums.value = runs.status"
+        ).fetchone()
+    assert status == "Infeasible"

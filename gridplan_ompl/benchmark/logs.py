@@ -1,5 +1,6 @@
 """OMPL benchmark logs as text: the logs of one experiment's planners, each run by a
-Benchmark of its own, merged into the log one Benchmark of them all writes.
+Benchmark of its own, merged into the log one Benchmark of them all writes; and every
+planner status named in them (OMPL's own names its last two "Unknown status").
 
 The format is ``Benchmark::saveResultsToStream``'s (OMPL's doc/markdown/benchmark.md): a
 header (OMPL's version, the experiment's name and properties, host, start time, the setup
@@ -13,6 +14,20 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 PLANNER_PROPERTIES = "Properties of benchmarked planners:"
+# The status enum's names, by value (ompl::base::PlannerStatus::StatusType): OMPL's
+# PlannerStatus::asString has none for ABORT and INFEASIBLE and writes "Unknown status".
+STATUS_NAMES = (
+    "Unknown status",
+    "Invalid start",
+    "Invalid goal",
+    "Unrecognized goal type",
+    "Timeout",
+    "Approximate solution",
+    "Exact solution",
+    "Crash",
+    "Abort",
+    "Infeasible",
+)
 _BEGIN, _END = "<<<|", "|>>>"
 
 
@@ -149,3 +164,15 @@ class _Reader:
 
     def rest(self) -> list[str]:
         return self.lines[self.at :]
+
+
+def with_status_names(text: str) -> str:
+    """``text`` (a log) with every value of its status enum named (``STATUS_NAMES``), so
+    that Planner Arena and the database say "Infeasible" where OMPL wrote "Unknown
+    status"."""
+    lines = text.split("\n")
+    for k, line in enumerate(lines):
+        if line.startswith("status|"):
+            count = len(line.split("|")) - 1
+            lines[k] = "|".join(["status", *STATUS_NAMES[:count]])
+    return "\n".join(lines)
