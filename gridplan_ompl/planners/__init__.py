@@ -1,13 +1,23 @@
 """The grid planners as OMPL planners, sharing one search loop: the paper's three, optimal
-Jump Point Search and any-angle Theta*."""
+Jump Point Search and any-angle Theta*; the objectives they optimise; and the registry of
+every planner by name (``registry.py``).
 
-from .base import GridPlanner, SearchGraph, SearchStats
-from .grid_astar import GridAStar
-from .jump_astar import JumpAStar
-from .jump_point_search import JumpPointSearch
-from .modified_astar import ModifiedAStar
-from .objectives import ClearanceObjective
-from .theta_star import ThetaStar
+The names below load on first use, so that reading the registry (the command line's
+``--help``) loads neither numpy nor OMPL.
+"""
+
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .base import GridPlanner, SearchStats
+    from .graph import SearchGraph
+    from .grid_astar import GridAStar
+    from .jump_astar import JumpAStar
+    from .jump_point_search import JumpPointSearch
+    from .modified_astar import ModifiedAStar
+    from .objectives import ClearanceObjective
+    from .theta_star import ThetaStar
 
 __all__ = [
     "ClearanceObjective",
@@ -20,3 +30,22 @@ __all__ = [
     "SearchStats",
     "ThetaStar",
 ]
+
+# Where each name lives.
+_MODULES = {
+    "ClearanceObjective": "objectives",
+    "GridAStar": "grid_astar",
+    "GridPlanner": "base",
+    "JumpAStar": "jump_astar",
+    "JumpPointSearch": "jump_point_search",
+    "ModifiedAStar": "modified_astar",
+    "SearchGraph": "graph",
+    "SearchStats": "base",
+    "ThetaStar": "theta_star",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _MODULES:
+        return getattr(import_module(f".{_MODULES[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,0 +1,121 @@
+"""The planners gridplan knows by name, ours and OMPL's: what each is, what it takes and
+how it is drawn. The command line, studies, figures and ``QuerySolver`` read this, so a
+planner registered here (``register``) is known to all of them.
+
+An entry's name is the one every output shows (its planner's ``getName()``). Its class
+is named as ``"module:Class"`` (or given as a class), and imported only when a planner
+is made: ``gridplan --help`` lists the names without loading numpy or OMPL.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from importlib import import_module
+from typing import Any
+
+from ..errors import GridplanInputError
+
+
+@dataclass(frozen=True)
+class PlannerEntry:
+    """A planner by name. ``planner`` is its class, or ``"module:Class"``; a ``grid``
+    planner is one of ours (a GridPlanner: a resolution, search statistics, expanded
+    cells), the others take only the space information. ``weighted`` says it takes a
+    heuristic ``weight``; ``colour`` draws it in figures; ``paper`` marks the paper's
+    three."""
+
+    name: str
+    planner: str | Callable[..., Any]
+    grid: bool = False
+    weighted: bool = False
+    colour: str = "tab:gray"
+    paper: bool = False
+
+    def planner_class(self) -> Callable[..., Any]:
+        if callable(self.planner):
+            return self.planner
+        module, _, attribute = self.planner.partition(":")
+        return getattr(import_module(module), attribute)
+
+    def make(self, si: Any, resolution: float, weight: float = 1.0) -> Any:
+        """A planner on ``si``: a grid planner at ``resolution`` (and ``weight``, where it
+        takes one), another with OMPL's defaults."""
+        planner_class = self.planner_class()
+        if not self.grid:
+            return planner_class(si)
+        if self.weighted:
+            return planner_class(si, resolution=resolution, weight=weight)
+        if weight != 1.0:
+            raise GridplanInputError(
+                f"planner {self.name} takes no heuristic weight; give --weight 1 or choose a "
+                f"planner that takes one ({', '.join(weighted_planners())})"
+            )
+        return planner_class(si, resolution=resolution)
+
+
+_ENTRIES: dict[str, PlannerEntry] = {}
+
+
+def register(entry: PlannerEntry) -> PlannerEntry:
+    """Make ``entry``'s planner known by its name (a name registered again is replaced)."""
+    _ENTRIES[entry.name] = entry
+    return entry
+
+
+def planner_names() -> tuple[str, ...]:
+    """Every planner's name, in the order registered (ours first, then OMPL's)."""
+    return tuple(_ENTRIES)
+
+
+def grid_planners() -> tuple[str, ...]:
+    return tuple(name for name, entry in _ENTRIES.items() if entry.grid)
+
+
+def paper_planners() -> tuple[str, ...]:
+    return tuple(name for name, entry in _ENTRIES.items() if entry.paper)
+
+
+def weighted_planners() -> tuple[str, ...]:
+    return tuple(name for name, entry in _ENTRIES.items() if entry.weighted)
+
+
+def planner_entry(name: str) -> PlannerEntry:
+    """The entry of ``name``; GridplanInputError naming the known ones for another."""
+    if name not in _ENTRIES:
+        raise GridplanInputError(f"unknown planner {name!r}; choose one of {', '.join(_ENTRIES)}")
+    return _ENTRIES[name]
+
+
+def make_planner(name: str, si: Any, resolution: float, weight: float = 1.0) -> Any:
+    """The planner ``name`` on ``si`` (``PlannerEntry.make``)."""
+    return planner_entry(name).make(si, resolution, weight)
+
+
+def colour(name: str) -> str:
+    """How figures draw planner ``name``: its entry's colour (grey for a name unknown)."""
+    entry = _ENTRIES.get(name)
+    return entry.colour if entry is not None else PlannerEntry(name, "").colour
+
+
+# The paper's three, then ours beyond the paper, then OMPL's, in the colours the figures
+# have always drawn them in.
+_OURS = "gridplan_ompl.planners"
+for _entry in (
+    PlannerEntry("GridAStar", f"{_OURS}.grid_astar:GridAStar", True, True, "tab:orange", True),
+    PlannerEntry(
+        "ModifiedAStar", f"{_OURS}.modified_astar:ModifiedAStar", True, True, "tab:blue", True
+    ),
+    PlannerEntry("JumpAStar", f"{_OURS}.jump_astar:JumpAStar", True, True, "tab:red", True),
+    PlannerEntry(
+        "JumpPointSearch", f"{_OURS}.jump_point_search:JumpPointSearch", True, True, "tab:pink"
+    ),
+    PlannerEntry("ThetaStar", f"{_OURS}.theta_star:ThetaStar", True, False, "tab:cyan"),
+    PlannerEntry("RRTConnect", "ompl.geometric:RRTConnect", colour="tab:green"),
+    PlannerEntry("RRTstar", "ompl.geometric:RRTstar", colour="tab:purple"),
+    PlannerEntry("PRMstar", "ompl.geometric:PRMstar", colour="tab:brown"),
+    # og.BITstar is k-nearest BIT* by default, which OMPL names kBITstar (it keeps the name
+    # BITstar for the r-disc variant): the entry follows OMPL, so every output agrees.
+    PlannerEntry("kBITstar", "ompl.geometric:BITstar", colour="tab:olive"),
+):
+    register(_entry)
