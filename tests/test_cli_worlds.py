@@ -157,7 +157,7 @@ def test_show_writes_the_same_picture_as_drawn_in_process(runs, folder, tmp_path
 @pytest.mark.parametrize(("name", "count"), [("arena", 160), ("den312d", 320)])
 def test_movingai_matches_every_optimal_length_with_modified_astar(runs, name, count):
     out = _succeeded(runs[f"movingai {name}"])
-    assert f"{count} of {count} lengths match the optimal length" in out
+    assert f"{count} of {count} lengths match the published optimal length" in out
     assert "ms per query" in out
 
 
@@ -264,9 +264,10 @@ def test_movingai_reports_mismatches_of_a_planner_that_cuts_corners(capsys):
     status, out, _ = _main(
         capsys, "movingai", MOVINGAI / "arena.map.scen", "--planner", "GridAStar"
     )
-    assert status == 0  # GridAStar is not optimal under the benchmark's rules
+    # GridAStar cuts corners, so its paths are shorter than the benchmark's: not a match.
+    assert status == 1 and "GridAStar is not optimal under the benchmark's rules" in out
     matching = int(out.split("matching    ")[1].split(" of ")[0])
-    assert matching < 160 and "line " in out
+    assert matching < 160 and "ours - published -0.586" in out
 
 
 def test_movingai_refuses_a_map_of_another_size(capsys):

@@ -3,12 +3,16 @@ the precision of the published lengths, and malformed files."""
 
 from __future__ import annotations
 
+import math
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from gridplan_ompl import GridplanInputError, load_robot, make_setup
+from gridplan_ompl.cli import main
+from gridplan_ompl.queries import solve_queries
 from gridplan_ompl.world import (
     load_movingai_map,
     load_movingai_queries,
@@ -16,7 +20,12 @@ from gridplan_ompl.world import (
     load_world,
     own_scenarios,
 )
-from gridplan_ompl.world.movingai import check_queries_fit, length_tolerances, map_beside
+from gridplan_ompl.world.movingai import (
+    LengthFormat,
+    check_queries_fit,
+    length_format,
+    map_beside,
+)
 
 from .gridworld import read_movingai_map
 
@@ -96,18 +105,122 @@ def test_map_named_by_the_queries_is_looked_up_beside_the_scenario_file(tmp_path
     assert map_beside(scen, load_movingai_queries(scen)) == tmp_path / "arena.map"
 
 
-def test_length_tolerance_is_half_a_unit_in_the_last_digit_the_file_shows():
-    # %g files: every length exact to the most significant digits any shows (6 here).
-    tolerances = length_tolerances(["3.41421", "127.87", "2", "0"])
-    np.testing.assert_allclose(tolerances, [5e-6, 5e-4, 5e-6, 5e-6], rtol=1e-3)
-    # Fixed decimals: exact to the last decimal.
-    np.testing.assert_allclose(
-        length_tolerances(["1.00000000", "123.45678901"]), [5e-9] * 2, rtol=0.3
+ROOT_TWO = math.sqrt(2)
+# Wrong octile lengths a checker must still catch: one diagonal too many, a diagonal as
+# two straight moves, three straight moves for two diagonals.
+WRONG_BY = (ROOT_TWO, 2 - ROOT_TWO, 3 - 2 * ROOT_TWO)
+
+
+def test_the_length_format_is_read_from_every_length_of_the_file():
+    assert length_format(["1.00000000", "123.45678901"]) == LengthFormat(fixed=True, digits=8)
+    # %g drops trailing zeros: every length exact to the most digits any of them shows.
+    assert length_format(["3.41421", "127.87", "2", "0"]) == LengthFormat(fixed=False, digits=6)
+    assert length_format(["2", "3"]) == LengthFormat(fixed=False, digits=1)
+
+
+@pytest.mark.parametrize("length", [1.0, 11.89949493, 356.41125488, 1503.60129699])
+def test_a_fixed_decimal_tolerance_is_half_a_digit_plus_the_generators_sqrt2(length):
+    tolerance = LengthFormat(fixed=True, digits=8).tolerance(length)
+    # A path of length L has at most L / sqrt(2) diagonals, each summed 3.7e-10 short.
+    assert tolerance >= 5e-9 + length / ROOT_TWO * (ROOT_TWO - 1.414213562)
+    assert tolerance < 5e-9 + length / ROOT_TWO * (ROOT_TWO - 1.414213562) + 1e-9
+
+
+@pytest.mark.parametrize("length", [3.41421, 125.971, 999.999, 2300.0])
+def test_a_percent_g_tolerance_covers_a_float32_running_sum_and_stays_below_0_17(length):
+    tolerance = LengthFormat(fixed=False, digits=6).tolerance(length)
+    half_digit = 0.5 * 10.0 ** (math.floor(math.log10(length)) - 5)
+    # Each float32 addition rounds by at most 2^-24 of its partial sum, at most L.
+    assert tolerance >= half_digit + 2.0**-24 * length * (length + 1) / 2
+    assert tolerance < min(WRONG_BY)
+
+
+def _octile(straight: int, diagonal: int) -> float:
+    return straight + diagonal * ROOT_TWO
+
+
+def test_an_exact_length_that_a_float32_sum_printed_on_the_other_side_matches(tmp_path):
+    """An exact 235.764502 (100 straight moves and 96 diagonals) printed 235.764, as a dao
+    file does: half a unit in the last digit alone would call it a mismatch."""
+    scen = _write(
+        tmp_path, "open.map.scen",
+        "version 1\n0\topen.map\t197\t97\t0\t0\t196\t96\t235.764\n"
+        "0\topen.map\t197\t97\t0\t0\t1\t1\t1.41421\n",
+    )  # fmt: skip
+    query, other = load_movingai_queries(scen)
+    exact = _octile(100, 96)
+    assert abs(exact - 235.764) > 0.5e-3 and query.matches(exact)
+    assert other.matches(ROOT_TWO)
+    for wrong in WRONG_BY:
+        assert not query.matches(exact + wrong) and not query.matches(exact - wrong)
+
+
+@pytest.fixture(scope="module")
+def boston(tmp_path_factory):
+    """Real lines of a city map (every tenth, and the 20 longest) with ModifiedAStar's
+    lengths for them."""
+    lines = (MOVINGAI / "Boston_0_256.map.scen").read_text().splitlines()
+    chosen = sorted({*range(1, len(lines), 10), *range(len(lines) - 20, len(lines))})
+    scen = tmp_path_factory.mktemp("boston") / "Boston_0_256.map.scen"
+    scen.write_text("\n".join([lines[0], *(lines[k] for k in chosen)]) + "\n")
+    queries = load_movingai_queries(scen)
+    world = load_movingai_map(MOVINGAI / "Boston_0_256.map")
+    return queries, solve_queries(world, queries, "ModifiedAStar", 10.0)
+
+
+def test_real_city_map_lines_match_the_optimal_lengths(boston):
+    queries, results = boston
+    assert len(queries) > 100 and all(result.solved for result in results)
+    assert max(query.optimal_length for query in queries) > 350
+    assert [q.line for q, r in zip(queries, results, strict=True) if not q.matches(r.length)] == []
+    # Those 8 decimals are not the exact length: the city files sum sqrt(2) as 1.414213562.
+    differences = [abs(r.length - q.optimal_length) for q, r in zip(queries, results, strict=True)]
+    assert max(differences) > 1e-8
+
+
+def test_planted_wrong_lengths_on_city_map_lines_are_mismatches(boston, tmp_path):
+    queries, results = boston
+    for wrong in WRONG_BY:
+        planted = [
+            f"0\tBoston_0_256.map\t256\t256\t{q.start[0]}\t{q.start[1]}\t{q.goal[0]}\t"
+            f"{q.goal[1]}\t{q.optimal_length + sign * wrong:.8f}"
+            for q in queries
+            for sign in (1, -1)
+            if q.optimal_length >= wrong
+        ]
+        scen = _write(tmp_path, "planted.scen", "version 1\n" + "\n".join(planted) + "\n")
+        by_query = {(q.start, q.goal): r.length for q, r in zip(queries, results, strict=True)}
+        wrongly = load_movingai_queries(scen)
+        assert wrongly[0].tolerance < 1e-6
+        assert [q.line for q in wrongly if q.matches(by_query[(q.start, q.goal)])] == []
+
+
+def test_movingai_lists_planted_mismatches_with_both_lengths_and_exits_1(tmp_path, capsys):
+    lines = (MOVINGAI / "arena.map.scen").read_text().splitlines()
+    planted = {}
+    for k, wrong in zip((40, 90, 150), WRONG_BY, strict=True):
+        fields = lines[k].split("\t")
+        planted[k + 1] = (float(fields[8]), float(fields[8]) + wrong)
+        lines[k] = "\t".join([*fields[:8], f"{float(fields[8]) + wrong:g}"])
+    scen = _write(tmp_path, "arena.map.scen", "\n".join(lines) + "\n")
+    (tmp_path / "arena.map").write_bytes((MOVINGAI / "arena.map").read_bytes())
+    assert main(["movingai", str(scen)]) == 1
+    out = capsys.readouterr().out
+    assert f"matching    {len(lines) - 4} of {len(lines) - 1} lengths match" in out
+    mismatch = (
+        r"^  line (\d+): .*: ours (\d+\.\d{8}), published (\d+\.\d{8}) \(printed [\d.]+\), "
+        r"ours - published ([-+][\d.e-]+), tolerance"
     )
-    query = load_movingai_queries(MOVINGAI / "arena.map.scen")[2]
-    assert query.optimal_length == 3.41421
-    assert query.matches(2 + 2**0.5)
-    assert not query.matches(3.4142)
+    listed = re.findall(mismatch, out, re.M)
+    assert [int(line) for line, *_ in listed] == sorted(planted)
+    for line, ours, published, difference in listed:
+        optimal, wrong = planted[int(line)]
+        assert float(ours) == pytest.approx(optimal, abs=1e-4)
+        assert float(published) == pytest.approx(wrong, abs=1e-4)
+        assert float(difference) == pytest.approx(float(ours) - float(published), rel=1e-2)
+    # The tolerance is stated in the output, and the largest difference among matches.
+    assert re.search(r"^tolerance   [\d.e-]+ to [\d.e-]+: half a unit in the last", out, re.M)
+    assert re.search(r"lengths match the published optimal length \(largest \|ours", out)
 
 
 def _write(tmp_path: Path, name: str, text: str) -> Path:

@@ -13,6 +13,16 @@ and floor plans are drawn that way up. The optimal lengths confirm this reading 
 not y counted from the bottom row): they are 8-connected path lengths with diagonal
 moves of sqrt(2) that never cut a blocked corner, ModifiedAStar's move rules, on this
 grid. The robot is a point (its radius is ignored), as the benchmark counts.
+
+The published lengths are not exact (``length_tolerance``): the files print either a
+fixed number of decimals (8 in the city maps' files) or ``%g`` (6 significant digits in
+the dao maps' files) of a value their generator summed move by move. In every line of
+the city maps Boston_0_256 and Paris_1_1024 (4,710 lines) the printed value is exactly
+the double-precision sum with sqrt(2) taken as 1.414213562, which falls short by 3.7e-10
+per diagonal (3.1e-7 on a 1,481-cell Paris path); a float32 running sum (diagonals
+first) prints other digits in 4,650 of those lines, off by up to 0.02. The dao files
+print too few digits to tell how they were summed; they are read as float32 running
+sums in an unknown order, which some lines need (an exact 235.764502 printed 235.764).
 """
 
 from __future__ import annotations
@@ -28,12 +38,17 @@ from .occupancy import FREE, OCCUPIED, OccupancyWorld
 
 PASSABLE = ".GS"
 BLOCKED = "@OTW"
+# The benchmark's generator sums a diagonal move as this, not sqrt(2) (see the module).
+GENERATOR_ROOT_TWO = 1.414213562
+# Unit roundoff of float64 and float32 sums, and float32's error in sqrt(2).
+DOUBLE_UNIT, SINGLE_UNIT = 2.0**-53, 2.0**-24
+SINGLE_ROOT_TWO_ERROR = abs(float(np.float32(math.sqrt(2))) - math.sqrt(2))
 
 
 @dataclass(frozen=True)
 class MovingAIQuery:
-    """One ``.scen`` line. ``tolerance`` is the precision the file prints the optimal
-    length with: half a unit in its last significant digit (see ``length_tolerances``)."""
+    """One ``.scen`` line. ``printed`` is its optimal length as the file prints it, and
+    ``tolerance`` how far a correct length may lie from that (see ``length_tolerance``)."""
 
     line: int  # line number in the file, from 1
     bucket: int
@@ -42,6 +57,7 @@ class MovingAIQuery:
     start: tuple[int, int]
     goal: tuple[int, int]
     optimal_length: float
+    printed: str
     tolerance: float
 
     @property
@@ -133,31 +149,77 @@ def load_movingai_queries(path: Path) -> list[MovingAIQuery]:
         parsed.append((number, bucket, fields[1], (width, height), (sx, sy), (gx, gy), length))
     if not parsed:
         raise GridplanInputError(f"{where} holds no queries")
-    tolerances = length_tolerances([entry[-1] for entry in parsed])
+    lengths = length_format([entry[-1] for entry in parsed])
     return [
-        MovingAIQuery(*entry[:-1], optimal_length=float(entry[-1]), tolerance=tolerance)
-        for entry, tolerance in zip(parsed, tolerances, strict=True)
+        MovingAIQuery(
+            *entry[:-1],
+            optimal_length=float(entry[-1]),
+            printed=entry[-1],
+            tolerance=lengths.tolerance(float(entry[-1])),
+        )
+        for entry in parsed
     ]
 
 
-def length_tolerances(printed: list[str]) -> list[float]:
-    """Half a unit in the last digit each printed length is exact to.
+@dataclass(frozen=True)
+class LengthFormat:
+    """How a ``.scen`` file prints its optimal lengths: ``digits`` decimals when
+    ``fixed`` (sums in double precision), else ``%g`` with ``digits`` significant digits
+    (float32 sums)."""
 
-    Files print either a fixed number of decimals (all lengths alike) or a fixed number
-    of significant digits with trailing zeros dropped (``%g``: ``3.41421``, ``127.87``,
-    ``2``); then every length is exact to the most significant digits any of them shows.
-    A tiny absolute allowance covers the rounding of summing many steps.
-    """
-    decimals = [len(text.partition(".")[2]) for text in printed]
-    if len(set(decimals)) == 1 and decimals[0] > 0:
-        return [0.5 * 10.0 ** -decimals[0] + 1e-9] * len(printed)
+    fixed: bool
+    digits: int
+
+    def tolerance(self, printed: float) -> float:
+        """``length_tolerance`` of a length printed in this format."""
+        if self.fixed:
+            return length_tolerance(printed, 10.0**-self.digits, single=False)
+        exponent = math.floor(math.log10(printed)) if printed > 0 else 0
+        return length_tolerance(printed, 10.0 ** (exponent - self.digits + 1), single=True)
+
+    def describe(self) -> str:
+        """The format and the sums it is read as, in words."""
+        if self.fixed:
+            return (
+                f"{self.digits} decimals of a double-precision sum with sqrt(2) taken "
+                f"as {GENERATOR_ROOT_TWO}"
+            )
+        return f"{self.digits} significant digits (%g) of a float32 running sum"
+
+
+def length_format(printed: list[str]) -> LengthFormat:
+    """The format of the lengths a ``.scen`` file prints, read from all of them: fixed
+    decimals when every length shows the same number (``1.00000000``, ``11.89949493``),
+    else ``%g``, every length exact to the most significant digits any of them shows
+    (``3.41421``, ``127.87``, ``2``)."""
+    decimals = {len(text.partition(".")[2]) for text in printed}
+    if len(decimals) == 1 and min(decimals) > 0:
+        return LengthFormat(fixed=True, digits=min(decimals))
     digits = max(len(text.replace(".", "").lstrip("0")) for text in printed)
-    tolerances = []
-    for text in printed:
-        value = float(text)
-        exponent = math.floor(math.log10(value)) if value > 0 else 0
-        tolerances.append(0.5 * 10.0 ** (exponent - digits + 1) + 1e-9)
-    return tolerances
+    return LengthFormat(fixed=False, digits=digits)
+
+
+def length_tolerance(printed: float, last_digit: float, single: bool) -> float:
+    """How far a correct length may lie from a published one, ``printed`` with its last
+    digit worth ``last_digit``: half that digit, plus the most the generator's sum can be
+    off the exact a + b sqrt(2), plus the most our float64 sum can.
+
+    A path of length L has at most L / sqrt(2) diagonals and at most L moves (each is at
+    least 1), so the partial sums of a running sum add up to at most L (L + 1) / 2, and
+    a sum rounded at unit u is off by at most u times that. The generator's diagonals
+    are off by 3.7e-10 each (its 1.414213562, ``single=False``, the fixed-decimal files)
+    or by float32's error in sqrt(2) (``single=True``, the ``%g`` files, whose sums are
+    float32). On a 1,500-cell path that is 4e-7 in a fixed-decimal file and 0.07 in a
+    ``%g`` file: below 0.17 (3 - 2 sqrt(2): three straight moves in place of two
+    diagonals) up to lengths of about 2,360.
+    """
+    diagonals = printed / math.sqrt(2)
+    partial_sums = printed * (printed + 1) / 2
+    if single:
+        theirs = diagonals * SINGLE_ROOT_TWO_ERROR + SINGLE_UNIT * partial_sums
+    else:
+        theirs = diagonals * (math.sqrt(2) - GENERATOR_ROOT_TWO) + DOUBLE_UNIT * partial_sums
+    return last_digit / 2 + theirs + DOUBLE_UNIT * partial_sums
 
 
 def map_beside(scenario_file: Path, queries: list[MovingAIQuery]) -> Path:
