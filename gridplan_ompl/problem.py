@@ -1,20 +1,36 @@
-"""One call from a world, a robot and a query to a ready ``og.SimpleSetup``."""
+"""One call from a world, a robot and a query to a ready ``og.SimpleSetup``, and the seed
+of OMPL's random draws."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
+from ompl import util as ou
 
 from . import checks
 from .checks import Point
 from .errors import GridplanInputError
 from .robot import Robot, load_robot
-from .world import Scenario, World, load_scenarios, load_world, scenarios_beside
+from .world import (
+    Scenario,
+    World,
+    first_off_floor,
+    floor_text,
+    load_scenarios,
+    load_world,
+    scenarios_beside,
+)
 
 # checkMotion steps at most this far between validity checks.
 MOTION_CHECK_STEP = 0.01
+# The seed of the commands that draw random numbers, unless given one: the same command
+# gives the same files.
+DEFAULT_SEED = 1
+# OMPL's seeds are unsigned 32-bit numbers, and it ignores 0.
+MAX_SEED = 2**32 - 1
 
 
 def make_setup(
@@ -73,11 +89,10 @@ def _named_scenario(world: World, name: str) -> Scenario:
 def on_floor(world: World, what: str, point: object) -> Point:
     """``point`` as (x, y) if it lies on the world's floor; GridplanInputError otherwise."""
     x, y = checks.point(point, what)
-    (x_low, y_low), (x_high, y_high) = world.bounds
-    if not (x_low <= x <= x_high and y_low <= y <= y_high):
+    if first_off_floor(world, np.array([x]), np.array([y])) is not None:
         raise GridplanInputError(
             f"{what} ({x:g}, {y:g}) lies outside the world {world.name!r}, whose floor spans "
-            f"x in [{x_low:g}, {x_high:g}], y in [{y_low:g}, {y_high:g}] m"
+            f"{floor_text(world)}"
         )
     return x, y
 
@@ -88,3 +103,32 @@ def _state(si: ob.SpaceInformation, world: World, what: str, point: Point) -> ob
     state[0] = x
     state[1] = y
     return state
+
+
+def seed_ompl(seed: int) -> int:
+    """Seed OMPL's random numbers with ``seed`` (1 to 2^32 - 1) and return it: every
+    generator OMPL makes from now on (a sampling planner's, a PathSimplifier's) draws
+    what this seed gives, in the order they are made, so the same calls in the same
+    order draw the same numbers. Generators made before keep their own.
+
+    OMPL logs an error when the seed is set after it first drew ("will not lead to
+    deterministic sampling"): measured with OMPL 2.0.1, setting it then restarts the
+    sequence all the same, so the message is silenced.
+    """
+    checked_seed(seed)
+    level = ou.getLogLevel()
+    ou.setLogLevel(ou.LOG_NONE)
+    try:
+        ou.RNG.setSeed(seed)
+    finally:
+        ou.setLogLevel(level)
+    return seed
+
+
+def checked_seed(seed: object) -> int:
+    """``seed`` if it is a seed OMPL takes (a whole number from 1 to 2^32 - 1)."""
+    if not (isinstance(seed, int) and not isinstance(seed, bool) and 1 <= seed <= MAX_SEED):
+        raise GridplanInputError(
+            f"the seed must be a whole number from 1 to {MAX_SEED}, got {seed!r}"
+        )
+    return seed

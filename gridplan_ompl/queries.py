@@ -1,9 +1,12 @@
-"""Solving start-goal queries one after another on one world with a named planner.
+"""Solving start-goal queries one after another on one world with a named planner, and
+drawing random queries that can be solved.
 
 ``gridplan plan`` solves one query and ``gridplan movingai`` a whole scenario file this
 way: one SimpleSetup and one planner for the world (a grid planner builds its search
 graph on the first query and keeps it), each query solved under its own time limit. On a
 Dask cluster the queries are split into contiguous chunks, each solved so by one worker.
+``random_scenarios`` draws queries for a study on a world without scenarios, and
+``connected_regions`` tells apart the regions of a grid that no move joins.
 """
 
 from __future__ import annotations
@@ -21,11 +24,13 @@ from ompl import geometric as og
 from .benchmark.planners import make_planner
 from .checks import Point, positive_number
 from .errors import GridplanInputError
+from .grid import GridSpec, compute_grid_validity
+from .grid.directions import node_offsets
 from .planners import GridPlanner
 from .problem import make_setup, on_floor
 from .robot import Robot, load_robot
 from .trajectory.inputs import path_points
-from .world import MovingAIQuery, OccupancyWorld, World
+from .world import MovingAIQuery, OccupancyWorld, Scenario, World
 
 if TYPE_CHECKING:
     from .cluster import Cluster
@@ -164,3 +169,74 @@ def _solve_loaded(
 ) -> list[QueryResult]:
     """One chunk, on its worker."""
     return solve_queries(load_world(), queries, planner, time_limit)
+
+
+def connected_regions(move_ok: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """(nx * ny,) region label of each node ``i * ny + j`` of a grid whose allowed moves are
+    ``move_ok`` (8, nodes), in the order of ``grid.directions.DIRECTIONS``: two nodes share
+    a label when moves join them (in either direction). A node no move reaches is a
+    region of its own."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    nodes = shape[0] * shape[1]
+    offsets = node_offsets(shape[1])
+    sources = [np.flatnonzero(move_ok[d]) for d in range(len(offsets))]
+    tails = np.concatenate(sources)
+    heads = np.concatenate([found + offset for found, offset in zip(sources, offsets, strict=True)])
+    graph = coo_matrix((np.ones(len(tails), dtype=np.int8), (tails, heads)), (nodes, nodes))
+    _, labels = connected_components(graph, directed=True, connection="weak")
+    return labels
+
+
+def random_scenarios(
+    world: World, robot: Robot, resolution: float, count: int, seed: int
+) -> dict[str, Scenario]:
+    """``count`` queries ``random1``, ``random2``, ... drawn with numpy's generator seeded
+    ``seed``: start and goal are two different cell centres of the grid of ``resolution``
+    over the world, both valid for ``robot`` and in the largest region of valid cells
+    that valid moves join (so a grid planner can solve every query, and the others can).
+    The same arguments draw the same queries."""
+    if not (isinstance(count, int) and count >= 1):
+        raise GridplanInputError(
+            f"the number of random queries must be a whole number >= 1, got {count!r}"
+        )
+    (x0, y0), _ = world.bounds
+    ss = make_setup(start=(x0, y0), goal=(x0, y0), world=world, robot=robot)
+    si = ss.getSpaceInformation()
+    spec = GridSpec.from_space(si.getStateSpace(), resolution)
+    validity = compute_grid_validity(si, spec, lambda: False)
+    assert validity is not None  # it is never asked to stop
+    labels = connected_regions(validity.move_valid.reshape(8, -1), spec.shape)
+    valid = validity.cell_valid.ravel()
+    sizes = np.bincount(labels[valid], minlength=labels.max() + 1)
+    if sizes.max(initial=0) < 2:
+        raise GridplanInputError(
+            f"world {world.name!r} has no two free cells of {resolution:g} m that the robot "
+            "can move between; random queries need some free floor"
+        )
+    region = np.flatnonzero(valid & (labels == sizes.argmax()))
+    rng = np.random.default_rng(seed)
+    scenarios = {}
+    for k in range(1, count + 1):
+        start, goal = (
+            _readable(si, centre)
+            for centre in spec.node_centres(rng.choice(region, size=2, replace=False))
+        )
+        name = f"random{k}"
+        scenarios[name] = Scenario(
+            name=name,
+            start=start,
+            goal=goal,
+            description=f"random query {k} of {count}, seed {seed}",
+        )
+    return scenarios
+
+
+def _readable(si: ob.SpaceInformation, centre: np.ndarray) -> Point:
+    """A cell centre rounded to the nanometre (0.025, not 0.025000000000000001), unless
+    that moves it off the valid states."""
+    rounded = (round(float(centre[0]), 9), round(float(centre[1]), 9))
+    state = si.allocState()
+    state[0], state[1] = rounded
+    return rounded if si.isValid(state) else (float(centre[0]), float(centre[1]))

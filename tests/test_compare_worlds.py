@@ -11,11 +11,13 @@ import numpy as np
 import pytest
 import yaml
 
-from gridplan_ompl import GridplanInputError
+from gridplan_ompl import GridplanInputError, load_robot, load_scenarios, load_world
 from gridplan_ompl.benchmark import DEFAULT_PLANNERS, StudyConfig, run_study
 from gridplan_ompl.benchmark.results import read_runs
+from gridplan_ompl.cli import main
+from gridplan_ompl.queries import QuerySolver, random_scenarios
 
-from .maps import write_corridor_map
+from .maps import POCKET, pixel_centre, write_corridor_map
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +51,12 @@ def test_a_study_on_a_ros_map_takes_its_scenarios_and_its_cell_size(corridor, tm
     assert all(g.resolution == 0.05 and not g.paper_grid for g in groups)
     assert all(g.solved().all() for g in groups)
     table = result.table.read_text()
-    assert "paper's grid" not in table and "ThetaStar (not in the paper)" in table
+    # Not the paper's cases: Table I's measures without the paper's numbers or names.
+    assert "## Table I's measures on the study's grid (0.05 m)" in table
+    assert "paper's grid" not in table and "Differences from the paper" not in table
+    assert "| ThetaStar | " in table and "not in the paper" not in table
+    assert " / " not in table and "n/a" not in table
+    assert load_scenarios(result.scenarios) == load_scenarios(corridor.parent / "scenarios.yaml")
     names = sorted(p.name for p in result.figures)
     assert names == ["boxplots.png", "expanded_back.png", "expanded_through.png",
                      "paths_back.png", "paths_through.png"]  # fmt: skip
@@ -100,3 +107,76 @@ def test_simulate_adds_the_executed_deviation_and_contacts(tmp_path):
     expected = np.median(deviations[:2]) * 100  # JumpAStar's runs come first
     assert float(cells[-2]) == pytest.approx(expected, abs=0.006)
     assert re.fullmatch(r"\d+", cells[-1])
+
+
+def test_a_world_without_scenarios_needs_a_scenario_file_or_random_queries(tmp_path, capsys):
+    folder = tmp_path / "bare"
+    folder.mkdir()
+    world = write_corridor_map(folder)
+    out = tmp_path / "out"
+    common = ["compare", "--world", str(world), "--planners", "JumpAStar", "--runs", "1"]
+    for extra, message in (
+        ([], r"has no scenario file beside it .*--scenarios FILE, or draw queries with "
+             r"--random-queries N \[--seed S\]$"),
+        (["--random-queries", "2", "--cases", "a"], "--cases and --random-queries both choose"),
+        (["--random-queries", "0"], "number of random queries must be a whole number >= 1"),
+        (["--random-queries", "2", "--seed", "0"], "seed must be a whole number from 1 to"),
+    ):  # fmt: skip
+        assert main([*common, *extra, "--out", str(out)]) == 2
+        lines = capsys.readouterr().err.strip().splitlines()
+        assert len(lines) == 1 and re.search(message, lines[0]), lines
+        assert not out.exists()
+
+
+def test_random_queries_are_valid_connected_and_reproducible(corridor):
+    world, robot = load_world(corridor), load_robot()
+    drawn = random_scenarios(world, robot, 0.05, 12, seed=7)
+    assert list(drawn) == [f"random{k}" for k in range(1, 13)]
+    assert random_scenarios(world, robot, 0.05, 12, seed=7) == drawn
+    assert random_scenarios(world, robot, 0.05, 12, seed=8) != drawn
+    first = next(iter(drawn.values()))
+    solver = QuerySolver(world, robot, "ModifiedAStar", 0.05, 5.0, first.start, first.goal)
+    c0, c1, r0, r1 = POCKET
+    (left, top), (right, bottom) = pixel_centre(c0, r0), pixel_centre(c1, r1)
+    for scenario in drawn.values():
+        assert scenario.start != scenario.goal
+        assert solver.solve(scenario.start, scenario.goal).solved  # valid, and connected
+        # Never inside the walled-in room, which nothing joins to the rest.
+        for x, y in scenario:
+            assert not (left < x < right and bottom < y < top)
+
+
+def test_a_study_of_random_queries_records_them_and_their_seed(corridor, tmp_path):
+    config = StudyConfig(
+        world=corridor, name="drawn", random_queries=3, seed=5, planners=("JumpAStar",),
+        runs=1, time_limit=2.0, out=tmp_path,
+    )  # fmt: skip
+    result = run_study(config, show_progress=False)
+    recorded = load_scenarios(result.scenarios)
+    world = load_world(corridor)
+    assert recorded == random_scenarios(world, load_robot(), 0.05, 3, seed=5)
+    assert result.scenarios.read_text().startswith(
+        "# 3 queries drawn at random on corridor (--random-queries 3 --seed 5"
+    )
+    assert [g.case for g in read_runs(result.database)] == list(recorded)
+    assert "seed 5:" in result.table.read_text()
+    with sqlite3.connect(result.database) as db:
+        assert db.execute("SELECT DISTINCT study_seed FROM experiments").fetchall() == [(5,)]
+    # The study runs again from its own scenario file.
+    again = StudyConfig(
+        world=corridor, name="again", scenarios=result.scenarios, planners=("JumpAStar",),
+        runs=1, time_limit=2.0, out=tmp_path,
+    )  # fmt: skip
+    assert [g.case for g in read_runs(run_study(again, show_progress=False).database)] == list(
+        recorded
+    )
+
+
+def test_a_world_with_a_generic_file_name_is_named_after_its_folder(tmp_path):
+    folder = tmp_path / "warehouse"
+    folder.mkdir()
+    write_corridor_map(folder).rename(folder / "map.yaml")
+    assert load_world(folder / "map.yaml").name == "warehouse"
+    (folder / "map.yaml").rename(folder / "World.yaml")
+    assert load_world(folder / "World.yaml").name == "warehouse"
+    assert load_world(write_corridor_map(tmp_path)).name == "corridor"

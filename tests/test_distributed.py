@@ -30,7 +30,7 @@ from gridplan_ompl.cluster import CONNECT_TIMEOUT, Cluster, Task, dask_client, r
 from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
 from gridplan_ompl.planners import ModifiedAStar
 from gridplan_ompl.queries import solve_queries, solve_queries_on
-from gridplan_ompl.world import load_movingai_map, load_movingai_queries
+from gridplan_ompl.world import load_movingai_map, load_movingai_queries, load_scenarios
 
 from .terminal import gridplan_in_terminal
 
@@ -149,7 +149,7 @@ def test_movingai_queries_on_the_cluster_find_what_one_process_finds(scheduler):
 
 
 def test_a_task_with_a_planner_the_worker_does_not_know_fails_in_one_line(client, tmp_path):
-    experiment = Experiment("case3", ("NoSuchPlanner",), 0.05, False)
+    experiment = Experiment(load_scenarios()["case3"], ("NoSuchPlanner",), 0.05, False, True)
     task = Task("case3 NoSuchPlanner", run_experiment_task, (_config(tmp_path), experiment))
     with pytest.raises(GridplanTaskError) as raised:
         run_tasks(client, [task])

@@ -25,9 +25,13 @@ from scipy.spatial.transform import Rotation
 from gridplan_ompl import GridplanInputError, JumpAStar, make_setup, time_parameterize
 from gridplan_ompl.cli import main
 from gridplan_ompl.gazebo import export_gazebo
+from gridplan_ompl.queries import QuerySolver
 from gridplan_ompl.resources import data_dir, default_robot_file, default_world_file
 from gridplan_ompl.staging import staged_folder
-from gridplan_ompl.world import write_ace_lab
+from gridplan_ompl.world import load_world, occupancy_mesh, write_ace_lab
+from gridplan_ompl.world.stl import read_stl
+
+from .maps import pixel_centre, write_corridor_map
 
 REPORT_SOURCE = Path(__file__).parent / "sdformat" / "sdformat_report.cpp"
 INSTALL_HINT = "apt-get install libsdformat-dev sdformat-sdf g++ pkg-config"
@@ -268,6 +272,7 @@ def test_an_existing_folder_is_replaced_only_with_force(case2_csv, tmp_path):
     assert sorted(p.name for p in out.iterdir()) == sorted(
         p.name for p in (export.world, export.commands, export.robot, export.mesh)
     )
+    assert export.world_name == "ace_lab" and export.walls is None
 
 
 def test_a_failure_while_writing_leaves_no_partial_folder(tmp_path):
@@ -290,3 +295,71 @@ def test_cli_exports_and_reports_bad_input_in_one_line(case2_csv, tmp_path, caps
     assert status == 2
     assert error.count("\n") == 1 and "not found" in error and "Traceback" not in error
     assert not (tmp_path / "x").exists()
+
+
+@pytest.fixture(scope="module")
+def corridor_export(tmp_path_factory, turtlebot):
+    """A trajectory across the corridor map and the map's world file."""
+    folder = tmp_path_factory.mktemp("corridor")
+    world_file = write_corridor_map(folder)
+    world = load_world(world_file)
+    start, goal = pixel_centre(10, 40), pixel_centre(70, 40)
+    solver = QuerySolver(world, turtlebot, "JumpAStar", world.resolution, 5.0, start, goal)
+    result = solver.solve(start, goal)
+    assert result.solved
+    trajectory = time_parameterize(solver.simplified(result.path), turtlebot, si=solver.si)
+    trajectory.to_csv(folder / "trajectory.csv")
+    return world, folder / "trajectory.csv", trajectory
+
+
+def test_an_occupancy_map_exports_as_walls_that_libsdformat_loads(
+    sdformat, corridor_export, tmp_path, turtlebot
+):
+    world, csv, trajectory = corridor_export
+    export = export_gazebo(csv, tmp_path / "gazebo", world=world, wall_height=1.5)
+    assert (export.world_name, export.walls) == ("corridor", 1.5)
+    report = sdformat(export.world)
+    assert report["errors"] == []
+    [gazebo] = report["worlds"]
+    assert gazebo["name"] == "corridor"
+    models = {model["name"]: model for model in gazebo["models"]}
+    assert set(models) == {"corridor", "turtlebot2", "ground_plane"}
+    assert models["corridor"]["static"] is True
+    for mesh in _meshes(models["corridor"]):
+        assert _resolved(mesh).samefile(export.mesh)
+    # The walls are the blocked cells as boxes of the stated height, and nothing else.
+    walls, boxes = read_stl(export.mesh), occupancy_mesh(world, 1.5)
+    np.testing.assert_allclose(
+        np.sort(walls.vertices[walls.faces].reshape(-1, 9), axis=0),
+        np.sort(np.asarray(boxes.vertices)[np.asarray(boxes.faces)].reshape(-1, 9), axis=0),
+        atol=1e-6,
+    )
+    start = trajectory.at(0.0)
+    assert models["turtlebot2"]["pose"] == pytest.approx([start.x, start.y, 0, 0, 0, start.theta])
+
+
+def test_a_mesh_world_in_another_format_exports_as_stl(sdformat, corridor_export, tmp_path):
+    world, csv, _ = corridor_export
+    obj = tmp_path / "hall" / "world.obj"  # a generic stem: the world is named after its folder
+    obj.parent.mkdir()
+    occupancy_mesh(world).export(obj)
+    mesh_world = load_world(obj)
+    export = export_gazebo(csv, tmp_path / "gazebo", world=mesh_world)
+    assert export.mesh.name == "hall.stl" and export.walls is None
+    assert sdformat(export.world)["errors"] == []
+    exported = read_stl(export.mesh)
+    assert exported.faces.shape == np.asarray(mesh_world.mesh.faces).shape
+    np.testing.assert_allclose(
+        np.sort(exported.vertices, axis=0), np.sort(np.asarray(mesh_world.mesh.vertices), axis=0)
+    )
+
+
+def test_a_trajectory_from_another_world_is_refused(case2_csv, corridor_export, tmp_path, capsys):
+    world, corridor_csv, _ = corridor_export
+    with pytest.raises(GridplanInputError, match=r"leaves the floor of world 'corridor'"):
+        export_gazebo(case2_csv, tmp_path / "gazebo", world=world)
+    out = tmp_path / "lab"
+    status = main(["export-gazebo", "--trajectory", str(corridor_csv), "--out", str(out)])
+    error = capsys.readouterr().err
+    assert status == 2 and "leaves the floor of world 'ace_lab'" in error
+    assert error.count("\n") == 1 and not out.exists()

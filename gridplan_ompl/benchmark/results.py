@@ -31,13 +31,15 @@ class PlannerRuns:
     """Every run of one planner in one experiment, one array per column (NaN where missing).
 
     ``paper_grid`` tells the study's experiments on the paper's grid (Table I only) from
-    the main ones; ``statuses`` are OMPL's status labels, one per run.
+    the main ones, and ``paper_case`` the paper's own cases (whose Table I numbers it
+    gives) from any other; ``statuses`` are OMPL's status labels, one per run.
     """
 
     case: str
     planner: str
     resolution: float
     paper_grid: bool
+    paper_case: bool
     values: dict[str, np.ndarray]
     statuses: tuple[str, ...]
 
@@ -58,6 +60,7 @@ class StudySettings:
     name: str
     runs: int
     time_limit: float
+    seed: int  # of OMPL's random numbers (and of the random queries, if any)
 
 
 def read_runs(database: Path) -> list[PlannerRuns]:
@@ -67,7 +70,8 @@ def read_runs(database: Path) -> list[PlannerRuns]:
         selected = [f"runs.{c}" if c in present else "NULL" for c in COLUMNS.values()]
         rows = connection.execute(
             "SELECT experiments.id, experiments.scenario, experiments.grid_resolution, "
-            "experiments.paper_grid, plannerConfigs.name, enums.description, "
+            "experiments.paper_grid, experiments.paper_case, plannerConfigs.name, "
+            "enums.description, "
             f"{', '.join(selected)} FROM runs "
             "JOIN experiments ON runs.experimentid = experiments.id "
             "JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id "
@@ -75,8 +79,11 @@ def read_runs(database: Path) -> list[PlannerRuns]:
             "ORDER BY experiments.id, plannerConfigs.id, runs.id"
         ).fetchall()
     groups: dict[tuple, list[tuple]] = {}
-    for experiment, case, resolution, paper_grid, planner, status, *values in rows:
-        key = (experiment, case, resolution, bool(paper_grid), planner_name(planner))
+    for experiment, case, resolution, paper_grid, paper_case, planner, status, *values in rows:
+        key = (
+            experiment, case, resolution, bool(paper_grid), bool(paper_case),
+            planner_name(planner),
+        )  # fmt: skip
         groups.setdefault(key, []).append((status, *values))
     return [
         PlannerRuns(
@@ -84,23 +91,26 @@ def read_runs(database: Path) -> list[PlannerRuns]:
             planner=planner,
             resolution=float(resolution),
             paper_grid=paper_grid,
+            paper_case=paper_case,
             values={
                 key: np.array([np.nan if v is None else v for v in column], dtype=float)
                 for key, column in zip(COLUMNS, list(zip(*runs, strict=True))[1:], strict=True)
             },
             statuses=tuple(status or "Unknown status" for status, *_ in runs),
         )
-        for (_, case, resolution, paper_grid, planner), runs in groups.items()
+        for (_, case, resolution, paper_grid, paper_case, planner), runs in groups.items()
     ]
 
 
 def read_settings(database: Path) -> StudySettings:
-    """The study's name (the database's file name), runs per planner and time limit."""
+    """The study's name (the database's file name), runs per planner, time limit and seed."""
     with sqlite3.connect(database) as connection:
-        runs, time_limit = connection.execute(
-            "SELECT MAX(runcount), MAX(timelimit) FROM experiments"
+        runs, time_limit, seed = connection.execute(
+            "SELECT MAX(runcount), MAX(timelimit), MAX(study_seed) FROM experiments"
         ).fetchone()
-    return StudySettings(name=Path(database).stem, runs=int(runs), time_limit=float(time_limit))
+    return StudySettings(
+        name=Path(database).stem, runs=int(runs), time_limit=float(time_limit), seed=int(seed)
+    )
 
 
 def planner_name(logged: str) -> str:

@@ -1,10 +1,16 @@
 """Run a planner-comparison study: ompl.tools.Benchmark experiments per case, then outputs.
 
-Each case is one experiment with every planner on the study's grid and, when grid
-planners take part, a second one with them on the paper's grid (for Table I). The
+Each case is one experiment with every planner on the study's grid and, on the lab when
+grid planners take part, a second one with them on the paper's grid (for Table I). The
+cases are a scenario file's, or queries drawn at random (``random_queries``). The
 experiments run in this process, or on a Dask cluster (distributed.py). Everything is
 written into a staging folder beside the destination and moved into place only once
 complete, so an interrupted or failed study never leaves files that look finished.
+
+OMPL's random numbers (the sampling planners', the path simplification's) are seeded with
+the study's ``seed`` before the experiments in this process, and at the start of each
+task on a cluster, so a study run the same way twice makes the same draws. The seed is an
+experiment parameter of every log (``study_seed``).
 """
 
 from __future__ import annotations
@@ -25,8 +31,8 @@ from ..checks import positive_number
 from ..cluster import Cluster, Task
 from ..errors import GridplanInputError
 from ..grid import GridSpec
-from ..problem import make_setup
-from ..resources import default_world_file
+from ..problem import DEFAULT_SEED, checked_seed, make_setup, seed_ompl
+from ..resources import default_scenarios_file, default_world_file
 from ..robot import Robot, load_robot
 from ..staging import staged_folder
 from ..world import (
@@ -35,7 +41,8 @@ from ..world import (
     default_resolution,
     load_scenarios,
     load_world,
-    scenarios_beside,
+    own_scenarios,
+    write_scenarios,
 )
 from .distributed import run_experiments
 from .figures import write_figures
@@ -60,11 +67,14 @@ class StudyConfig:
     """What to compare, where. Outputs go to ``out / name``.
 
     ``world`` is a world file (None: the shipped lab) and ``scenarios`` its scenario file
-    (None: the one beside the world file). ``cases`` None means the lab's three cases, or
-    every scenario of another file. ``resolution`` None is the world's own
+    (None: the one beside the world file; a world other than the lab without one needs
+    ``scenarios`` or ``random_queries``). ``cases`` None means the lab's three cases, or
+    every scenario of another file. ``random_queries`` N draws N queries instead
+    (``queries.random_scenarios``, with ``seed``). ``resolution`` None is the world's own
     (``default_resolution``: 5 cm on a mesh, a map's cell size), and ``name`` None the
-    world's name. ``simulate`` drives every solved run's trajectory in MuJoCo with the
-    tracking controller and records how far the robot strayed and what it touched.
+    world's name. ``seed`` seeds OMPL's random numbers and the random queries.
+    ``simulate`` drives every solved run's trajectory in MuJoCo with the tracking
+    controller and records how far the robot strayed and what it touched.
     """
 
     name: str | None = None
@@ -80,6 +90,8 @@ class StudyConfig:
     scenarios: Path | None = None
     allow_unknown: bool = False
     simulate: bool = False
+    random_queries: int | None = None
+    seed: int = DEFAULT_SEED
 
 
 @dataclass
@@ -89,6 +101,7 @@ class StudyResult:
     table: Path
     figures: list[Path]
     logs: list[Path]
+    scenarios: Path  # the cases that ran, as a scenario file
 
 
 @dataclass(frozen=True)
@@ -98,24 +111,26 @@ class _Study:
     name: str
     world: World
     robot: Robot
-    scenarios: dict[str, Scenario]  # the cases, in the study's order
     resolution: float
-    paper_grid: bool  # the lab: Table I on the paper's grid too
+    lab: bool  # the shipped lab: Table I on the paper's grid too
 
 
 @dataclass(frozen=True)
 class Experiment:
-    """One ompl.tools.Benchmark of a study: some planners on one case at one resolution."""
+    """One ompl.tools.Benchmark of a study: some planners on one case at one resolution.
+    ``paper_case`` tells the paper's own cases (the lab's, from its shipped scenario
+    file), whose Table I numbers the paper gives."""
 
-    case: str
+    case: Scenario
     planners: tuple[str, ...]
     resolution: float
     paper_grid: bool
+    paper_case: bool
 
     @property
     def name(self) -> str:
         # Planner Arena names an experiment by the last word of the benchmark's name.
-        return f"{self.case}-paper-grid" if self.paper_grid else self.case
+        return f"{self.case.name}-paper-grid" if self.paper_grid else self.case.name
 
 
 def run_study(
@@ -130,11 +145,13 @@ def run_study(
     interrupts.py), and leaves no study folder behind.
     """
     study = _resolve(config)
+    cases, paper_cases = _cases(config, study)
     destination = Path(config.out) / study.name
     fix = "choose another --name or pass --force"
     with staged_folder(destination, config.force, fix) as staging:
-        experiments = _experiments(config, study)
+        experiments = _experiments(config, study, cases, paper_cases)
         if cluster is None:
+            seed_ompl(config.seed)
             logs, recorders = _run_experiments(config, study, experiments, staging, show_progress)
         else:
             tasks = _planner_tasks(config, experiments)
@@ -146,9 +163,9 @@ def run_study(
             ot.computeViews(str(database), False)
         table = write_table(database, staging / "table1.md")
         figures = write_figures(
-            database, recorders, study.world, study.robot, study.scenarios, study.resolution,
-            staging,
+            database, recorders, study.world, study.robot, cases, study.resolution, staging,
         )  # fmt: skip
+        scenarios = write_scenarios(cases, staging / SCENARIOS_FILE, _scenarios_note(config, study))
 
     def moved(path: Path) -> Path:
         return destination / path.name
@@ -159,47 +176,83 @@ def run_study(
         table=moved(table),
         figures=[moved(f) for f in figures],
         logs=[moved(log) for log in logs],
+        scenarios=moved(scenarios),
     )
 
 
 def _resolve(config: StudyConfig) -> _Study:
-    """Load the world and its scenarios and check every option against them."""
+    """Load the world and check the options that do not depend on its scenarios."""
     world = load_world(config.world, allow_unknown=config.allow_unknown)
     robot = load_robot()
-    scenario_file = config.scenarios or scenarios_beside(world.source)
-    known = load_scenarios(scenario_file)
     is_lab = world.source is not None and world.source.resolve() == default_world_file().resolve()
-    cases = config.cases
-    if cases is None:
-        cases = DEFAULT_CASES if is_lab and config.scenarios is None else tuple(known)
-        if len(cases) > MAX_DEFAULT_CASES:
-            raise GridplanInputError(
-                f"scenario file {scenario_file} has {len(cases)} scenarios; choose at most "
-                f"{MAX_DEFAULT_CASES} with --cases (e.g. --cases {','.join(list(known)[:3])})"
-            )
-    _check_names("case", cases, list(known))
     _check_names("planner", config.planners, list(PLANNER_FACTORIES))
     if not (isinstance(config.runs, int) and config.runs >= 1):
         raise GridplanInputError(f"runs must be a whole number >= 1, got {config.runs!r}")
     positive_number(config.time_limit, "time limit (s)")
+    checked_seed(config.seed)
     name = config.name if config.name is not None else world.name
     if not name or "/" in name or name.startswith("."):
         raise GridplanInputError(f"study name {name!r} must be a plain folder name")
     resolution = config.resolution if config.resolution is not None else default_resolution(world)
     GridSpec.from_bounds(world.bounds[0], world.bounds[1], resolution)
-    return _Study(
-        name=name,
-        world=world,
-        robot=robot,
-        scenarios={case: known[case] for case in cases},
-        resolution=resolution,
-        paper_grid=is_lab,
-    )
+    return _Study(name=name, world=world, robot=robot, resolution=resolution, lab=is_lab)
+
+
+def _cases(config: StudyConfig, study: _Study) -> tuple[dict[str, Scenario], set[str]]:
+    """The study's cases in its order, and which of them are the paper's own."""
+    from ..queries import random_scenarios
+
+    if config.random_queries is not None:
+        for option, given in (("--scenarios", config.scenarios), ("--cases", config.cases)):
+            if given is not None:
+                raise GridplanInputError(
+                    f"{option} and --random-queries both choose the cases; give one of them"
+                )
+        drawn = random_scenarios(
+            study.world, study.robot, study.resolution, config.random_queries, config.seed
+        )
+        return drawn, set()
+    scenario_file = config.scenarios or own_scenarios(study.world.source)
+    if scenario_file is None and study.lab:
+        scenario_file = default_scenarios_file()
+    if scenario_file is None:
+        raise GridplanInputError(
+            f"world {study.world.source} has no scenario file beside it (scenarios.yaml, or "
+            "X.map.scen beside X.map); name one with --scenarios FILE, or draw queries with "
+            "--random-queries N [--seed S]"
+        )
+    known = load_scenarios(scenario_file)
+    shipped = Path(scenario_file).resolve() == default_scenarios_file().resolve()
+    cases = config.cases
+    if cases is None:
+        cases = DEFAULT_CASES if study.lab and shipped else tuple(known)
+        if len(cases) > MAX_DEFAULT_CASES:
+            raise GridplanInputError(
+                f"scenario file {scenario_file} has {len(cases)} scenarios; choose at most "
+                f"{MAX_DEFAULT_CASES} with --cases (e.g. --cases {','.join(list(known)[:3])}), "
+                "or draw queries with --random-queries N"
+            )
+    _check_names("case", cases, list(known))
+    paper = {case for case in cases if study.lab and shipped and case in DEFAULT_CASES}
+    return {case: known[case] for case in cases}, paper
+
+
+def _scenarios_note(config: StudyConfig, study: _Study) -> str:
+    """Where the cases of ``scenarios.yaml`` came from, for its first comment line."""
+    if config.random_queries is not None:
+        return (
+            f"{config.random_queries} queries drawn at random on {study.world.name} "
+            f"(--random-queries {config.random_queries} --seed {config.seed}, on the "
+            f"{study.resolution:g} m grid)"
+        )
+    return f"the cases of the study {study.name}"
 
 
 # A worker resolves a study once for all the tasks of it that it runs (the lab's mesh
 # takes seconds to load).
 _resolved = functools.lru_cache(maxsize=1)(_resolve)
+# The cases that ran, written into the study folder: the study can be run again from it.
+SCENARIOS_FILE = "scenarios.yaml"
 
 
 def _check_names(kind: str, given: tuple[str, ...], known: list[str]) -> None:
@@ -216,15 +269,18 @@ def _check_names(kind: str, given: tuple[str, ...], known: list[str]) -> None:
         raise GridplanInputError(f"{kind}s listed twice: {', '.join(repeated)}")
 
 
-def _experiments(config: StudyConfig, study: _Study) -> list[Experiment]:
+def _experiments(
+    config: StudyConfig, study: _Study, cases: dict[str, Scenario], paper_cases: set[str]
+) -> list[Experiment]:
     """The study's experiments, in the order of its cases."""
     paper_planners = tuple(p for p in config.planners if p in PAPER_PLANNERS)
     paper_grid = paper_resolution(study.robot)
     experiments = []
-    for case in study.scenarios:
-        experiments.append(Experiment(case, config.planners, study.resolution, False))
-        if paper_planners and study.paper_grid:
-            experiments.append(Experiment(case, paper_planners, paper_grid, True))
+    for name, case in cases.items():
+        paper = name in paper_cases
+        experiments.append(Experiment(case, config.planners, study.resolution, False, paper))
+        if paper_planners and study.lab:
+            experiments.append(Experiment(case, paper_planners, paper_grid, True, paper))
     return experiments
 
 
@@ -261,7 +317,7 @@ def _run_experiments(
             )
             logs.append(log)
             if not experiment.paper_grid:
-                recorders[experiment.case] = recorder
+                recorders[experiment.case.name] = recorder
     return logs, recorders
 
 
@@ -279,7 +335,7 @@ def _saved(
         log.write_text(text)
         logs.append(log)
         if not experiment.paper_grid:
-            recorders[experiment.case] = recorder
+            recorders[experiment.case.name] = recorder
     return logs, recorders
 
 
@@ -306,8 +362,10 @@ def _absolute(path: Path | None) -> Path | None:
 
 def run_experiment_task(config: StudyConfig, experiment: Experiment) -> tuple[str, RunRecorder]:
     """``experiment`` run where only the study's description is at hand (a Dask worker):
-    its log text and its recorder's plain data (without the robot and the simulator)."""
+    its log text and its recorder's plain data (without the robot and the simulator).
+    OMPL's random numbers are seeded first, so the task draws the same wherever it runs."""
     study = _resolved(config)
+    seed_ompl(config.seed)
     executed = _executed_run(study) if config.simulate else None
     with tempfile.TemporaryDirectory(prefix="gridplan-") as folder:
         log, recorder = _run_experiment(
@@ -329,13 +387,15 @@ def _run_experiment(
     after_run: PlannerEvent | None,
     executed: ExecutedRun | None,
 ) -> tuple[Path, RunRecorder]:
-    scenario = study.scenarios[experiment.case]
-    ss = make_setup(scenario=scenario, world=study.world, robot=study.robot)
+    ss = make_setup(scenario=experiment.case, world=study.world, robot=study.robot)
     benchmark = ot.Benchmark(ss, f"{study.name} {experiment.name}")
     # Experiment parameters become columns of Planner Arena's "experiments" table.
-    benchmark.addExperimentParameter("scenario", "VARCHAR(64)", experiment.case)
+    benchmark.addExperimentParameter("scenario", "VARCHAR(64)", experiment.case.name)
     benchmark.addExperimentParameter("grid_resolution", "REAL", repr(experiment.resolution))
     benchmark.addExperimentParameter("paper_grid", "INTEGER", str(int(experiment.paper_grid)))
+    benchmark.addExperimentParameter("paper_case", "INTEGER", str(int(experiment.paper_case)))
+    # OMPL's own "seed" column is the first seed of the process, not the one set last.
+    benchmark.addExperimentParameter("study_seed", "INTEGER", str(config.seed))
     si = ss.getSpaceInformation()
     for name in experiment.planners:
         benchmark.addPlanner(make_planner(name, si, experiment.resolution))

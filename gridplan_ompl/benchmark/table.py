@@ -1,7 +1,9 @@
 """table1.md: the paper's Table I on the study's grid and on the paper's, every planner's
 figures, and the differences from the paper, each sentence made from what was run.
 
-Every number comes from the study's database, so the table can be re-derived from it.
+The paper's numbers appear for the paper's own cases only (the lab's, from its shipped
+scenario file); a study of other cases gets Table I's measures without them. Every
+number comes from the study's database, so the table can be re-derived from it.
 """
 
 from __future__ import annotations
@@ -43,11 +45,13 @@ def write_table(database: Path, path: Path) -> Path:
     groups = read_runs(database)
     main = [g for g in groups if not g.paper_grid]
     paper_grid = [g for g in groups if g.paper_grid]
+    paper = any(g.paper_case for g in main)
     lines = _header(settings, main, paper_grid)
     if any(g.planner in GRID_PLANNERS for g in main):
+        grid = f"on the study's grid ({_resolution(main)})"
         lines += [
             "",
-            f"## Table I on the study's grid ({_resolution(main)}): ours / the paper's",
+            f"## Table I {grid}: ours / the paper's" if paper else f"## Table I's measures {grid}",
             "",
             "Medians over the runs (a grid planner expands the same nodes in every run): "
             "*# of nodes* is the number of expanded nodes; over solved runs, *path to goal* "
@@ -64,12 +68,23 @@ def write_table(database: Path, path: Path) -> Path:
             f"{PAPER_GRID_DERIVATION} That is {_resolution(paper_grid)}. The same medians:",
             "",
             *_table_one(paper_grid),
-            *_cost_check(main),
+            *_cost_check([g for g in main if g.paper_case]),
         ]
     lines += ["", "## Every planner", "", *_every_planner(main)]
-    lines += ["", "## Differences from the paper", "", *_differences(main, paper_grid)]
+    if paper:
+        lines += ["", "## Differences from the paper", "", *_differences(main, paper_grid)]
+    else:
+        unsolved = [
+            note for case in _cases(main) for note in _unsolved_note(case, _in_case(main, case))
+        ]
+        if unsolved:
+            lines += ["", "## Unsolved cases", "", *unsolved]
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _in_case(groups: list[PlannerRuns], case: str) -> list[PlannerRuns]:
+    return [g for g in groups if g.case == case]
 
 
 def _resolution(groups: list[PlannerRuns]) -> str:
@@ -88,7 +103,7 @@ def _header(
         f"# Study `{settings.name}`",
         "",
         f"{count(settings.runs, 'run')} per planner and case, {settings.time_limit:g} s per "
-        f"run: {', '.join(planners)} on {', '.join(_cases(main))}.",
+        f"run, seed {settings.seed}: {', '.join(planners)} on {', '.join(_cases(main))}.",
     ]
     if paper_grid:
         lines[-1] += (
@@ -99,8 +114,10 @@ def _header(
 
 
 def _table_one(groups: list[PlannerRuns]) -> list[str]:
+    """Table I's rows, each cell ours and, in the paper's cases, the paper's after a /."""
     by_key = {(g.case, g.planner): g for g in groups}
     cases = _cases(groups)
+    paper_cases = {g.case for g in groups if g.paper_case}
     lines = [
         "| Search type | "
         + " | ".join(f"{c}: # of nodes | {c}: path to goal | {c}: cost" for c in cases)
@@ -113,7 +130,6 @@ def _table_one(groups: list[PlannerRuns]) -> list[str]:
         cells = []
         for case in cases:
             runs = by_key.get((case, planner))
-            paper = PAPER_TABLE_ONE.get(planner, {}).get(case, NOT_IN_PAPER)
             ours = (
                 (float("nan"),) * 3
                 if runs is None
@@ -123,17 +139,25 @@ def _table_one(groups: list[PlannerRuns]) -> list[str]:
                     runs.median_of_solved("grid_cost"),
                 )
             )
+            if case not in paper_cases:
+                cells += [number(value) for value in ours]
+                continue
+            paper = PAPER_TABLE_ONE.get(planner, {}).get(case, NOT_IN_PAPER)
             cells += [
                 f"{number(value)} / {'n/a' if published is None else published}"
                 for value, published in zip(ours, paper, strict=True)
             ]
-        label = (
-            f"{PAPER_NAMES[planner]} ({planner})"
-            if planner in PAPER_NAMES
-            else (f"{planner} (not in the paper)")
-        )
-        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+        lines.append(f"| {_label(planner, bool(paper_cases))} | " + " | ".join(cells) + " |")
     return lines
+
+
+def _label(planner: str, paper: bool) -> str:
+    """A planner's row label: beside the paper's numbers, the paper's name for it too."""
+    if not paper:
+        return planner
+    if planner in PAPER_NAMES:
+        return f"{PAPER_NAMES[planner]} ({planner})"
+    return f"{planner} (not in the paper)"
 
 
 def _cost_check(main: list[PlannerRuns]) -> list[str]:
@@ -229,13 +253,16 @@ def _differences(main: list[PlannerRuns], paper_grid: list[PlannerRuns]) -> list
         "either grid; the ratios between its planners compare better."
     ]
     for case in _cases(main):
-        notes += _unsolved_note(case, [g for g in main if g.case == case])
-        notes += _expansion_note(case, main, paper_grid)
-        notes += _cost_note(case, main, paper_grid)
+        notes += _unsolved_note(case, _in_case(main, case))
+        if any(g.paper_case for g in _in_case(main, case)):
+            notes += _expansion_note(case, main, paper_grid)
+            notes += _cost_note(case, main, paper_grid)
     return notes
 
 
 def _unsolved_note(case: str, in_case: list[PlannerRuns]) -> list[str]:
+    """A note on a case no planner solved, with what the paper's planners did in it if it
+    is one of the paper's cases."""
     if any(g.solved().any() for g in in_case):
         return []
     by_status: dict[str, list[str]] = {}
@@ -244,7 +271,7 @@ def _unsolved_note(case: str, in_case: list[PlannerRuns]) -> list[str]:
         by_status.setdefault(status.lower(), []).append(g.planner)
     said = "; ".join(f"{', '.join(names)}: {status}" for status, names in by_status.items())
     note = f"- {case}: no planner found a path ({said})."
-    ran = {g.planner for g in in_case}
+    ran = {g.planner for g in in_case if g.paper_case}
     paper = {
         planner: PAPER_TABLE_ONE[planner][case][0]
         for planner in PAPER_PLANNERS

@@ -6,7 +6,7 @@ import argparse
 import time
 from pathlib import Path
 
-from .options import add_cluster_options, add_world_options, cluster_option
+from .options import add_cluster_options, add_seed_option, add_world_options, cluster_option
 
 # --quick: runs per planner and case, seconds per run.
 QUICK_RUNS, QUICK_TIME_LIMIT = 2, 1.0
@@ -27,12 +27,29 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "OMPL logs, a Planner Arena database, table1.md and PNG figures to OUT/NAME.",
     )
     compare.set_defaults(run=run)
-    compare.add_argument("--name", help="study name (default: the world's name, ace_lab)")
+    compare.add_argument(
+        "--name",
+        help="study name (default: the world's name: its file's stem, or its folder's name "
+        "when the stem is map, world or scene; ace_lab for the lab)",
+    )
     add_world_options(
         compare,
         "scenario file of the cases: YAML (name: {start: [x, y], goal: [x, y]}) or a "
         "MovingAI .scen (default: scenarios.yaml beside the world file, or X.map.scen "
-        "beside X.map)",
+        "beside X.map; a world without one needs --scenarios or --random-queries)",
+    )
+    compare.add_argument(
+        "--random-queries",
+        type=int,
+        default=None,
+        metavar="N",
+        help="cases: N queries drawn at random (seeded by --seed), start and goal on free "
+        "cells of the study's grid that the robot can move between; written to the study's "
+        "scenarios.yaml",
+    )
+    add_seed_option(
+        compare,
+        "the random queries and OMPL's random numbers (sampling planners, path simplification)",
     )
     compare.add_argument(
         "--cases",
@@ -115,14 +132,17 @@ def run(args: argparse.Namespace) -> int:
         scenarios=args.scenarios,
         allow_unknown=args.allow_unknown,
         simulate=args.simulate,
+        random_queries=args.random_queries,
+        seed=args.seed,
     )
     started = time.perf_counter()
     result = run_study(config, show_progress=not args.no_progress, cluster=cluster)
     table = result.table.read_text()
-    summary = table[table.index("| case | planner") : table.index("## Differences")]
-    print(summary.rstrip())
+    start = table.index("| case | planner")
+    end = table.find("\n## ", start)
+    print(table[start : end if end >= 0 else None].rstrip())
     print(f"\nStudy written to {result.folder} in {time.perf_counter() - started:.0f} s:")
-    for path in (*result.logs, result.database, result.table, *result.figures):
+    for path in (*result.logs, result.database, result.table, result.scenarios, *result.figures):
         print(f"  {path}")
     print(f"Open the database in Planner Arena: gridplan arena {result.database}")
     return 0

@@ -5,14 +5,18 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .options import WORLD_HELP, add_name_option, load_world_option
+
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
     export = commands.add_parser(
         "export-gazebo",
         help="write a Gazebo world with the robot at a trajectory's start, and its commands",
-        description="Write into OUT a Gazebo (SDF) world holding the lab and the robot at the "
-        "first pose of TRAJECTORY (a CSV file of Trajectory.to_csv), copies of the lab mesh "
-        "and the robot's URDF, and commands.csv: the trajectory's timed body and wheel "
+        description="Write into OUT a Gazebo (SDF) world holding the world the trajectory "
+        "was planned in (the lab unless --world: a mesh world as a static mesh model, an "
+        "occupancy map's blocked cells as walls --wall-height high) and the robot at the "
+        "first pose of TRAJECTORY (a CSV file of Trajectory.to_csv), the world's mesh, a "
+        "copy of the robot's URDF, and commands.csv: the trajectory's timed body and wheel "
         "velocity commands.",
     )
     export.set_defaults(run=run)
@@ -20,6 +24,21 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "--trajectory", type=Path, required=True, help="trajectory CSV from Trajectory.to_csv"
     )
     export.add_argument("--out", type=Path, required=True, help="folder to write")
+    export.add_argument("--world", type=Path, default=None, metavar="FILE", help=WORLD_HELP)
+    export.add_argument(
+        "--allow-unknown",
+        action="store_true",
+        help="a ROS map's unknown cells are free, not walls (as the trajectory was planned)",
+    )
+    export.add_argument(
+        "--wall-height",
+        type=float,
+        default=None,
+        metavar="M",
+        help="height in m of the walls an occupancy map's blocked cells become (default: "
+        "2, occupancy_mesh's)",
+    )
+    add_name_option(export, "the Gazebo world and its obstacles' model")
     export.add_argument(
         "--robot",
         type=Path,
@@ -32,8 +51,17 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..gazebo import export_gazebo
 
-    export = export_gazebo(args.trajectory, args.out, robot_file=args.robot, force=args.force)
-    print(f"Gazebo export written to {export.folder}:")
+    world = load_world_option(args)
+    height = {} if args.wall_height is None else {"wall_height": args.wall_height}
+    export = export_gazebo(
+        args.trajectory, args.out, robot_file=args.robot, force=args.force, world=world, **height
+    )
+    obstacles = (
+        f"the blocked cells extruded to walls {export.walls:g} m high"
+        if export.walls is not None
+        else "its mesh"
+    )
+    print(f"Gazebo export of world {export.world_name!r} ({obstacles}) written to {export.folder}:")
     for path in (export.world, export.commands, export.robot, export.mesh):
         print(f"  {path}")
     print(f"Open it in Gazebo Fortress: ign gazebo {export.world}")

@@ -11,8 +11,16 @@ from ..benchmark.planners import PLANNER_FACTORIES
 from ..checks import Point, point
 from ..cluster import Cluster
 from ..errors import GridplanInputError
+from ..problem import DEFAULT_SEED
 from ..staging import staged_file
-from ..world import OccupancyWorld, World, load_scenarios, load_world, own_scenarios
+from ..world import (
+    OccupancyWorld,
+    World,
+    floor_text,
+    load_scenarios,
+    load_world,
+    own_scenarios,
+)
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -25,6 +33,16 @@ WORLD_HELP = (
 )
 
 
+def add_name_option(parser: argparse.ArgumentParser, named: str) -> None:
+    """``--name``: the world's name in what the command writes."""
+    parser.add_argument(
+        "--name",
+        default=None,
+        help=f"the world's name for {named} (default: the world file's stem, or its "
+        "folder's name when the stem is map, world or scene)",
+    )
+
+
 def add_world_options(parser: argparse.ArgumentParser, scenarios_help: str) -> None:
     """``--world``, ``--allow-unknown`` and ``--scenarios``."""
     parser.add_argument("--world", type=Path, default=None, metavar="FILE", help=WORLD_HELP)
@@ -35,6 +53,18 @@ def add_world_options(parser: argparse.ArgumentParser, scenarios_help: str) -> N
         "(default: unknown cells and everything beyond the image are obstacles)",
     )
     parser.add_argument("--scenarios", type=Path, default=None, metavar="FILE", help=scenarios_help)
+
+
+def add_seed_option(parser: argparse.ArgumentParser, draws: str) -> None:
+    """``--seed S``: the seed of ``draws``."""
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=DEFAULT_SEED,
+        metavar="S",
+        help=f"seed (1 to 2^32 - 1) of {draws}; the same command with the same seed writes "
+        "the same results (default: %(default)s)",
+    )
 
 
 def add_planner_option(parser: argparse.ArgumentParser, default: str) -> None:
@@ -72,8 +102,14 @@ def cluster_option(args: argparse.Namespace) -> Cluster | None:
 
 
 def load_world_option(args: argparse.Namespace) -> World:
-    """The world named by ``--world`` (the lab when absent)."""
-    return load_world(args.world, allow_unknown=args.allow_unknown)
+    """The world named by ``--world`` (the lab when absent), named ``--name`` if given."""
+    world = load_world(args.world, allow_unknown=args.allow_unknown)
+    name = getattr(args, "name", None)
+    if name is not None:
+        if not name.strip() or "/" in name:
+            raise GridplanInputError(f"--name {name!r} must be a plain name (no /)")
+        world.name = name
+    return world
 
 
 def scenario_file(args: argparse.Namespace, world: World) -> Path | None:
@@ -85,8 +121,7 @@ def describe_world(world: World) -> str:
     """One line about the world: a map's own description, else a mesh's floor."""
     if isinstance(world, OccupancyWorld):
         return world.describe()
-    (x0, y0), (x1, y1) = world.bounds
-    return f"mesh {world.name!r}: floor x in [{x0:g}, {x1:g}], y in [{y0:g}, {y1:g}] m"
+    return f"mesh {world.name!r}: floor {floor_text(world)}"
 
 
 def parse_point(text: str | None, what: str) -> Point | None:

@@ -15,6 +15,7 @@ from ..world import (
     load_scenarios,
 )
 from .options import (
+    add_name_option,
     add_world_options,
     describe_world,
     load_world_option,
@@ -48,6 +49,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         metavar="FILE",
         help="PNG to write, replaced if it exists (default: results/<world name>.png)",
     )
+    add_name_option(show, "the picture's title and default file")
 
 
 def run(args: argparse.Namespace) -> int:

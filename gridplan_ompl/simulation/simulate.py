@@ -5,12 +5,10 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-import numpy as np
-
 from ..errors import GridplanInputError
 from ..robot import Robot
 from ..trajectory import Trajectory
-from ..world import World
+from ..world import World, first_off_floor, floor_text
 from . import physics
 from .controllers import KanayamaGains, KanayamaTracking, controller_named
 from .metrics import Deviation, deviation
@@ -91,14 +89,9 @@ def _check_same_wheels(trajectory: Trajectory, robot: Robot) -> None:
 
 def _check_inside(trajectory: Trajectory, world: World) -> None:
     samples = trajectory.sample(0.01)
-    (x_low, y_low), (x_high, y_high) = world.bounds
-    outside = (
-        (samples.x < x_low) | (samples.x > x_high) | (samples.y < y_low) | (samples.y > y_high)
-    )
-    if outside.any():
-        first = int(np.argmax(outside))
+    first = first_off_floor(world, samples.x, samples.y)
+    if first is not None:
         raise GridplanInputError(
             f"the trajectory leaves world {world.name!r} at t = {samples.t[first]:.2f} s, at "
-            f"({samples.x[first]:g}, {samples.y[first]:g}) m; its floor spans x in "
-            f"[{x_low:g}, {x_high:g}], y in [{y_low:g}, {y_high:g}] m"
+            f"({samples.x[first]:g}, {samples.y[first]:g}) m; its floor spans {floor_text(world)}"
         )

@@ -22,8 +22,14 @@ from .occupancy import (
     occupancy_mesh_world,
 )
 from .ros_map import load_ros_map, map_server_values, read_map_yaml
-from .scenarios import Scenario, load_scenarios, own_scenarios, scenarios_beside
-from .world import Bounds, World, default_resolution, load_world
+from .scenarios import (
+    Scenario,
+    load_scenarios,
+    own_scenarios,
+    scenarios_beside,
+    write_scenarios,
+)
+from .world import Bounds, World, default_resolution, first_off_floor, floor_text, load_world
 
 if TYPE_CHECKING:
     from .ace_lab import ace_lab_parts, build_ace_lab, write_ace_lab
@@ -45,7 +51,9 @@ __all__ = [
     "default_resolution",
     "draw_floor_plan",
     "draw_footprint",
+    "first_off_floor",
     "floor_plan_figure",
+    "floor_text",
     "footprint_radius",
     "load_mesh_world",
     "load_movingai_map",
@@ -61,6 +69,7 @@ __all__ = [
     "scenarios_beside",
     "view_box",
     "write_ace_lab",
+    "write_scenarios",
 ]
 
 # The lab generator builds its solids with trimesh: loaded on first use, so that planning

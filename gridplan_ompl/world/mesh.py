@@ -13,6 +13,7 @@ from ..collision import CollisionModel, FclValidityChecker, solid_labels
 from ..collision.triangles import TriangleMesh, bounds, plane_section
 from ..errors import GridplanInputError
 from ..robot import Robot
+from .names import world_name
 from .stl import StlError, read_stl
 
 if TYPE_CHECKING:
@@ -87,7 +88,7 @@ def load_mesh_world(path: Path) -> MeshWorld:
             raise GridplanInputError(f"world mesh {path} could not be read: {err}") from None
     else:
         mesh = _trimesh_file(path)
-    return MeshWorld(mesh, name=path.stem, source=path)
+    return MeshWorld(mesh, name=world_name(path), source=path)
 
 
 def _trimesh_file(path: Path) -> trimesh.Trimesh:

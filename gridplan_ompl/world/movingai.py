@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import GridplanInputError
+from .names import world_name
 from .occupancy import FREE, OCCUPIED, OccupancyWorld
 
 PASSABLE = ".GS"
@@ -112,7 +113,7 @@ def load_movingai_map(path: Path) -> OccupancyWorld:
         resolution=1.0,
         point_robot=True,
         y_down=True,
-        name=path.stem,
+        name=world_name(path),
         source=path,
         kind="MovingAI map",
     )

@@ -24,6 +24,7 @@ from PIL import Image, UnidentifiedImageError
 
 from ..checks import finite_number, is_finite_number, positive_number
 from ..errors import GridplanInputError
+from .names import world_name
 from .occupancy import FREE, OCCUPIED, UNKNOWN, OccupancyWorld
 
 MODES = ("trinary", "scale", "raw")
@@ -62,7 +63,7 @@ def load_ros_map(path: Path, allow_unknown: bool = False) -> OccupancyWorld:
         metadata.origin,
         metadata.resolution,
         allow_unknown=allow_unknown,
-        name=path.stem,
+        name=world_name(path),
         source=path,
         kind="ROS map",
     )

@@ -65,6 +65,22 @@ def load_scenarios(path: str | Path | None = None) -> dict[str, Scenario]:
     return {str(name): _scenario(path, str(name), entry) for name, entry in data.items()}
 
 
+def write_scenarios(scenarios: dict[str, Scenario], path: Path, note: str) -> Path:
+    """Write ``scenarios`` as a scenario file ``load_scenarios`` reads back to the same
+    points, after a comment line saying ``note``; returns ``path``."""
+    entries = {
+        name: {
+            "start": list(scenario.start),
+            "goal": list(scenario.goal),
+            **({"description": scenario.description} if scenario.description else {}),
+        }
+        for name, scenario in scenarios.items()
+    }
+    text = yaml.safe_dump(entries, sort_keys=False, default_flow_style=None)
+    path.write_text(f"# {note}\n{text}")
+    return path
+
+
 def _movingai_scenarios(path: Path) -> dict[str, Scenario]:
     return {
         query.name: Scenario(

@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
+import numpy as np
 from ompl import base as ob
 
 from ..errors import GridplanInputError
@@ -75,6 +76,19 @@ def load_world(path: str | Path | None = None, allow_unknown: bool = False) -> W
         f"triangle mesh ({', '.join(MESH_SUFFIXES)}), a ROS map_server map "
         f"({', '.join(ROS_MAP_SUFFIXES)}) or a MovingAI map ({MOVINGAI_SUFFIX})"
     )
+
+
+def first_off_floor(world: World, x: np.ndarray, y: np.ndarray) -> int | None:
+    """The index of the first point (x[k], y[k]) off the world's floor, None if none is."""
+    (x_low, y_low), (x_high, y_high) = world.bounds
+    outside = (x < x_low) | (x > x_high) | (y < y_low) | (y > y_high)
+    return int(np.argmax(outside)) if outside.any() else None
+
+
+def floor_text(world: World) -> str:
+    """The world's floor in words: ``x in [0, 14.5], y in [0, 9.1] m``."""
+    (x_low, y_low), (x_high, y_high) = world.bounds
+    return f"x in [{x_low:g}, {x_high:g}], y in [{y_low:g}, {y_high:g}] m"
 
 
 def default_resolution(world: World) -> float:
