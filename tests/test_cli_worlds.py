@@ -21,15 +21,19 @@ from gridplan_ompl.cli import build_parser, main
 from gridplan_ompl.cli.options import FIGURE_DPI, save_figure
 from gridplan_ompl.cli.show import show_figure
 from gridplan_ompl.queries import QuerySolver
-from gridplan_ompl.world import load_world, occupancy_mesh
+from gridplan_ompl.world import Scenario, load_world, occupancy_mesh
 
 from .maps import (
+    CORRIDOR_ORIGIN,
+    CORRIDOR_SIZE,
     POCKET,
     blocked_squares,
+    corridor_pixels,
     path_clearance,
     pixel_centre,
     write_corridor_map,
     write_map_yaml,
+    write_pgm,
 )
 
 DATA = Path(__file__).parent / "data"
@@ -148,7 +152,7 @@ def test_plan_across_the_depot_keeps_the_robot_off_occupied_and_unknown_cells(ru
 
 def test_show_writes_the_same_picture_as_drawn_in_process(runs, folder, tmp_path):
     out = _succeeded(runs["show depot"])
-    assert "scenarios  0" in out
+    assert "scenarios  none (no scenario file)" in out
     save_figure(show_figure(load_world(DEPOT), load_robot(), []), tmp_path / "here.png", FIGURE_DPI)
     with Image.open(folder / "depot.png") as shown, Image.open(tmp_path / "here.png") as here:
         np.testing.assert_array_equal(np.asarray(shown), np.asarray(here))
@@ -277,10 +281,52 @@ def test_movingai_refuses_a_map_of_another_size(capsys):
     assert status == 2 and "is for a 49 x 49 map" in err
 
 
-def test_show_draws_a_scenario_file(capsys, folder):
+def test_show_draws_a_readable_selection_of_a_scenario_file_and_says_which(capsys, folder):
     out = folder / "arena.png"
     status, stdout, _ = _main(capsys, "show", "--world", MOVINGAI / "arena.map", "--out", out)
-    assert status == 0 and "scenarios  160" in stdout and out.is_file()
+    scen = MOVINGAI / "arena.map.scen"
+    assert status == 0 and out.is_file()
+    assert f"scenarios  20 of 160 from {scen} drawn: --queries 0:20 (scenarios 2 to 21)" in stdout
+    status, stdout, _ = _main(
+        capsys, "show", "--world", MOVINGAI / "arena.map", "--queries", "150:", "--out", out
+    )
+    assert status == 0 and "10 of 160 from" in stdout and "(scenarios 152 to 161)" in stdout
+    for bad, message in (("x:3", "must be positions A:B"), ("170:", "chooses no scenario")):
+        status, _, err = _main(
+            capsys, "show", "--world", MOVINGAI / "arena.map", "--queries", bad, "--out", out
+        )
+        assert status == 2 and message in err and len(err.strip().splitlines()) == 1
+
+
+def test_show_figure_draws_the_chosen_scenarios_on_the_known_area_with_a_legend(tmp_path):
+    # The corridor inside a wide border of unknown pixels, as map_saver pads a map.
+    pad = 60
+    write_pgm(tmp_path / "padded.pgm", np.pad(corridor_pixels(), pad, constant_values=205))
+    world = load_world(write_map_yaml(tmp_path / "padded.yaml", "padded.pgm"))
+    # The same points as on the corridor map: the padding moves its cells by pad pixels.
+    (cx, cy), shift = CORRIDOR_ORIGIN, (pad * 0.05, pad * 0.05)
+    assert world.grid.origin == pytest.approx((cx, cy))
+
+    def at(column: int, row: int) -> tuple[float, float]:
+        x, y = pixel_centre(column, row)
+        return (x + shift[0], y + shift[1])
+
+    scenarios = [Scenario("a", at(10, 40), at(70, 40)), Scenario("b", at(5, 5), at(60, 10))]
+    figure = show_figure(world, load_robot(), scenarios)
+    (ax,) = figure.axes
+    labels = ax.get_legend_handles_labels()[1]
+    assert labels[:3] == ["free", "occupied", "unknown (blocked)"]
+    assert {"start", "goal", "start to goal (not a path)"} <= set(labels)
+    assert [text.get_text() for text in ax.texts] == ["a", "b"]
+    # Framed on the known cells with a margin of 2 %, not on the padded image.
+    (x0, y0), (x1, y1) = world.known_bounds()
+    width, height = CORRIDOR_SIZE
+    assert (x1 - x0, y1 - y0) == pytest.approx((width * 0.05, height * 0.05))
+    margin = 0.02 * max(x1 - x0, y1 - y0)
+    (left, right), (bottom, top) = ax.get_xlim(), ax.get_ylim()
+    assert (left, right, bottom, top) == pytest.approx(
+        (x0 - margin, x1 + margin, y0 - margin, y1 + margin)
+    )
 
 
 @pytest.mark.parametrize("command", ["plan", "show", "movingai"])

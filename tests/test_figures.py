@@ -12,10 +12,19 @@ from matplotlib.image import AxesImage
 from ompl import geometric as og
 from ompl import tools as ot
 
-from gridplan_ompl import GridAStar, JumpAStar, ModifiedAStar, load_scenarios, make_setup
+from gridplan_ompl import (
+    GridAStar,
+    JumpAStar,
+    ModifiedAStar,
+    ThetaStar,
+    load_scenarios,
+    make_setup,
+)
 from gridplan_ompl.benchmark import run_benchmark
 from gridplan_ompl.benchmark.figures import FOOTPRINT_SPACING, expanded_figure, paths_figure
-from gridplan_ompl.world import ZOOM_MARGIN
+from gridplan_ompl.world import ZOOM_MARGIN, Scenario, load_world
+
+from .maps import write_corridor_map
 
 OURS = ("GridAStar", "ModifiedAStar", "JumpAStar")
 
@@ -118,3 +127,50 @@ def test_expanded_figure_draws_every_planners_cells_alike_as_squares(
         )
         expected = recorder.expanded_cells[name]
         assert sorted(map(tuple, np.round(centres, 6))) == sorted(map(tuple, np.round(expected, 6)))
+
+
+@pytest.fixture(scope="module")
+def partly_solved(tmp_path_factory, turtlebot):
+    """A case on the corridor map that ModifiedAStar solves on a 5 cm grid, and JumpAStar
+    and ThetaStar, on a 30 cm grid whose cells the start reaches none of, do not."""
+    world = load_world(write_corridor_map(tmp_path_factory.mktemp("corridor")))
+    scenario = Scenario("through", (-0.5, 2.5), (2.6, 2.5))
+    ss = make_setup(scenario=scenario, world=world, robot=turtlebot)
+    si = ss.getSpaceInformation()
+    benchmark = ot.Benchmark(ss, "figures through")
+    for planner in (
+        ModifiedAStar(si, resolution=0.05),
+        JumpAStar(si, resolution=0.3),
+        ThetaStar(si, resolution=0.3),
+    ):
+        benchmark.addPlanner(planner)
+    request = ot.Request(0.5, 1024.0, 2)
+    request.displayProgress = False
+    request.saveConsoleOutput = False
+    return world, scenario, run_benchmark(benchmark, request)
+
+
+def test_every_planner_is_in_the_paths_legend_with_no_solution_where_it_found_none(
+    partly_solved, turtlebot
+):
+    world, scenario, recorder = partly_solved
+    assert list(recorder.paths) == ["ModifiedAStar"]
+    figure = paths_figure(scenario, recorder, world, turtlebot)
+    labels = [text.get_text() for text in figure.legends[0].get_texts()]
+    assert "ModifiedAStar" in labels
+    assert "JumpAStar: no solution in 2 runs" in labels
+    assert "ThetaStar: no solution in 2 runs" in labels
+    assert labels[:2] == ["free", "occupied"]  # the map's cells, named
+
+
+def test_expanded_figure_has_a_panel_for_every_grid_planner_that_ran(partly_solved, turtlebot):
+    world, scenario, recorder = partly_solved
+    figure = expanded_figure(scenario, recorder, world, turtlebot, 0.05)
+    titles = [ax.get_title() for ax in figure.axes]
+    assert titles[0].startswith("through, ModifiedAStar: ")
+    assert titles[1:] == [
+        f"through, {name}: 0 expanded cells, no solution in 2 runs"
+        for name in ("JumpAStar", "ThetaStar")
+    ]
+    labels = [text.get_text() for text in figure.legends[0].get_texts()]
+    assert {"free", "occupied", "path", "start", "goal"} <= set(labels)

@@ -20,6 +20,7 @@ from .recorder import RunRecorder
 from .results import read_runs
 
 if TYPE_CHECKING:
+    from matplotlib.artist import Artist
     from matplotlib.axes import Axes
 
 COLOURS = {
@@ -33,8 +34,10 @@ COLOURS = {
     "PRMstar": "tab:brown",
     "kBITstar": "tab:olive",
 }
-# Panels side by side in the expanded-cells figure; more planners wrap to a new row.
+# Panels side by side in the expanded-cells figure, as many as fit in ROW_WIDTH inches;
+# more planners wrap to a new row.
 PANELS_PER_ROW = 3
+ROW_WIDTH = 20.0
 # Spacing of the robot footprints drawn along a path, in metres of path.
 FOOTPRINT_SPACING = 0.6
 
@@ -63,7 +66,20 @@ def footprints(path: np.ndarray, spacing: float) -> np.ndarray:
     return np.column_stack([np.interp(at, along, path[:, 0]), np.interp(at, along, path[:, 1])])
 
 
+def _no_solution(recorder: RunRecorder, name: str) -> str:
+    """``no solution in N runs`` for a planner that solved no run of the experiment."""
+    runs = len(recorder.runs.get(name, []))
+    return f"no solution in {runs} run{'' if runs == 1 else 's'}"
+
+
+def _unsolved(recorder: RunRecorder) -> list[str]:
+    """The planners that ran and found no solution in any run, in the study's order."""
+    return [name for name in recorder.runs if name not in recorder.paths]
+
+
 def paths_figure(scenario: Scenario, recorder: RunRecorder, world: World, robot: Robot) -> Figure:
+    """Every planner's first solution on the floor plan, zoomed to the paths; the planners
+    that found none are in the legend, saying so."""
     case = scenario.name
     shown = np.vstack([*recorder.grid_paths.values(), *recorder.paths.values(), _query(scenario)])
     # Room on the right for the legend, which covers no part of the lab there.
@@ -88,6 +104,9 @@ def paths_figure(scenario: Scenario, recorder: RunRecorder, world: World, robot:
                 alpha=0.8, label=f"robot footprint along {name}'s path",
             )
         )  # fmt: skip
+    for name in _unsolved(recorder):
+        ax.plot([], [], color=COLOURS.get(name), linestyle="--", label=f"{name}: "
+                f"{_no_solution(recorder, name)}")  # fmt: skip
     _mark_query(ax, scenario)
     ax.set_title(f"{case}: first solution of each planner")
     figure.legend(loc="outside right upper", fontsize=8)
@@ -97,23 +116,40 @@ def paths_figure(scenario: Scenario, recorder: RunRecorder, world: World, robot:
 def expanded_figure(
     scenario: Scenario, recorder: RunRecorder, world: World, robot: Robot, resolution: float
 ) -> Figure:
+    """The cells each grid planner that ran expanded, one panel each, with its path (or
+    how many runs found none)."""
     case = scenario.name
-    names = [n for n in GRID_PLANNERS if n in recorder.grid_paths]
+    names = [n for n in GRID_PLANNERS if n in recorder.runs]
     cells = {n: recorder.expanded_cells.get(n, np.zeros((0, 2))) for n in names}
-    shown = np.vstack([*cells.values(), *(recorder.grid_paths[n] for n in names), _query(scenario)])
+    paths = [recorder.grid_paths[n] for n in names if n in recorder.grid_paths]
+    shown = np.vstack([*cells.values(), *paths, _query(scenario)])
     spec = GridSpec.from_bounds(*world.bounds, resolution)
     width = panel_width(world, shown, 4.2)
-    columns = min(max(len(names), 1), PANELS_PER_ROW)
+    columns = min(max(len(names), 1), PANELS_PER_ROW, max(1, int(ROW_WIDTH // width)))
     rows = -(-max(len(names), 1) // columns)
     figure = Figure(figsize=(width * columns, 4.6 * rows), layout="constrained")
     for k, name in enumerate(names):
         ax = figure.add_subplot(rows, columns, k + 1)
         draw_floor_plan(ax, world, robot, shown)
         _draw_cells(ax, spec, cells[name], COLOURS[name])
-        path = recorder.grid_paths[name]
-        ax.plot(path[:, 0], path[:, 1], color="black", linewidth=1.0)
+        title = f"{case}, {name}: {len(cells[name])} expanded cells"
+        if name in recorder.grid_paths:
+            path = recorder.grid_paths[name]
+            ax.plot(path[:, 0], path[:, 1], color="black", linewidth=1.0, label="path")
+        else:
+            title += f", {_no_solution(recorder, name)}"
         _mark_query(ax, scenario)
-        ax.set_title(f"{case}, {name}: {len(cells[name])} expanded cells")
+        ax.set_title(title, fontsize=9)
+    # One legend for all panels: their floor plans and marks are alike.
+    labelled: dict[str, Artist] = {}
+    for ax in figure.axes:
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            labelled.setdefault(label, handle)
+    if labelled:
+        figure.legend(
+            list(labelled.values()), list(labelled), loc="outside lower center",
+            ncols=len(labelled), fontsize=8,
+        )  # fmt: skip
     return figure
 
 

@@ -143,7 +143,9 @@ def plan_figure(
     title = f"{planner.getName()} on {world.name}: length {result.length:.3f}"
     if result.expanded is not None:
         title += f", {result.expanded} expanded nodes"
-    figure, ax = floor_plan_figure(world, robot, title)
+    figure, ax = floor_plan_figure(
+        world, robot, title, include=np.vstack([result.path, simplified, [start, goal]])
+    )
     if isinstance(planner, GridPlanner):
         _draw_expanded(ax, planner)
     path = result.path

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
+from ..errors import GridplanInputError
 from ..robot import Robot, load_robot
 from ..world import (
     Scenario,
@@ -23,8 +25,11 @@ from .options import (
     scenario_file,
 )
 
-# Scenarios are labelled by name up to this many; beyond, the labels would hide the map.
-MAX_LABELLED = 20
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+# Scenarios drawn unless --queries chooses: beyond this many the picture is a tangle.
+MAX_DRAWN = 20
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -50,35 +55,89 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="PNG to write, replaced if it exists (default: results/<world name>.png)",
     )
     add_name_option(show, "the picture's title and default file")
+    show.add_argument(
+        "--queries",
+        default=None,
+        metavar="A:B",
+        help="draw the scenarios at positions A up to B - 1 of the scenario file, counted "
+        "from 0 (A:B, A: or :B as a Python slice, or one position N; default: all of them "
+        f"if there are at most {MAX_DRAWN}, else the first {MAX_DRAWN})",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     world = load_world_option(args)
     path = scenario_file(args, world)
     scenarios = list(load_scenarios(path).values()) if path is not None else []
+    if path is None and args.queries is not None:
+        raise GridplanInputError(
+            f"--queries chooses scenarios, but {world.source or world.name} has no scenario "
+            "file beside it; name one with --scenarios"
+        )
+    chosen = _chosen(args.queries, len(scenarios))
+    drawn = scenarios[chosen]
     robot = load_robot()
     out = args.out if args.out is not None else Path("results") / f"{world.name}.png"
-    save_figure(show_figure(world, robot, scenarios), out)
+    save_figure(show_figure(world, robot, drawn), out)
     print(f"world      {describe_world(world)}")
-    print(f"scenarios  {len(scenarios)}" + (f" from {path}" if path is not None else ""))
+    if path is None:
+        print("scenarios  none (no scenario file)")
+    else:
+        which = f": --queries {chosen.start}:{chosen.stop}" if len(drawn) < len(scenarios) else ""
+        names = f" (scenarios {drawn[0].name} to {drawn[-1].name})" if len(drawn) > 1 else ""
+        print(f"scenarios  {len(drawn)} of {len(scenarios)} from {path} drawn{which}{names}")
     print(f"wrote      {out}")
     return 0
 
 
-def show_figure(world: World, robot: Robot, scenarios: list[Scenario]):  # -> Figure
-    """The floor plan with every scenario's start (green) and goal (red)."""
-    figure, ax = floor_plan_figure(world, robot, f"{world.name}: {len(scenarios)} scenarios")
+def _chosen(text: str | None, count: int) -> slice:
+    """The positions ``--queries`` chooses among ``count`` scenarios, as a slice with its
+    start and stop filled in."""
+    if text is None:
+        return slice(0, min(count, MAX_DRAWN))
+    first, colon, last = text.partition(":")
+    try:
+        start = int(first) if first.strip() else 0
+        stop = (int(last) if last.strip() else count) if colon else start + 1
+    except ValueError:
+        start = stop = -1
+    if start < 0 or stop < 0:
+        raise GridplanInputError(
+            f"--queries {text!r} must be positions A:B, A:, :B or N, whole numbers from 0"
+        )
+    stop = min(stop, count)
+    if start >= stop:
+        raise GridplanInputError(
+            f"--queries {text} chooses no scenario; the file has {count} (positions 0 to "
+            f"{count - 1})"
+        )
+    return slice(start, stop)
+
+
+def show_figure(world: World, robot: Robot, scenarios: list[Scenario]) -> Figure:
+    """The floor plan with every scenario's start (green) and goal (red), joined by a line
+    of its own colour and labelled with its name at the start."""
+    import matplotlib
+    import numpy as np
+
+    points = np.array([p for scenario in scenarios for p in scenario]).reshape(-1, 2)
+    figure, ax = floor_plan_figure(
+        world, robot, f"{world.name}: {len(scenarios)} scenarios", include=points
+    )
     radius = footprint_radius(world, robot)
+    colours = matplotlib.colormaps["tab20"]
     for k, scenario in enumerate(scenarios):
         first = k == 0
         (sx, sy), (gx, gy) = scenario
-        ax.plot([sx, gx], [sy, gy], color="tab:blue", linewidth=0.6, linestyle="--", alpha=0.7)
+        ax.plot(
+            [sx, gx], [sy, gy], color=colours(k % 20), linewidth=1.0, linestyle="--",
+            label="start to goal (not a path)" if first else "_line",
+        )  # fmt: skip
         draw_footprint(ax, scenario.start, radius, "green", "start" if first else "_start")
         draw_footprint(ax, scenario.goal, radius, "red", "goal" if first else "_goal")
-        if len(scenarios) <= MAX_LABELLED:
-            ax.annotate(
-                scenario.name, scenario.start, xytext=(4, 4), textcoords="offset points", fontsize=8
-            )
-    if scenarios:
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+        ax.annotate(
+            scenario.name, scenario.start, xytext=(4, 4), textcoords="offset points", fontsize=8,
+            color=colours(k % 20),
+        )  # fmt: skip
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     return figure

@@ -71,7 +71,9 @@ class MeshWorld:
 
         height = (robot.ground_clearance + robot.height) / 2
         segments = list(self.outlines(height))
-        ax.add_collection(LineCollection(segments, colors="0.35", linewidths=0.8))
+        ax.add_collection(
+            LineCollection(segments, colors="0.35", linewidths=0.8, label="obstacles at mid-height")
+        )
 
 
 def load_mesh_world(path: Path) -> MeshWorld:

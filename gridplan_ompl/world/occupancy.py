@@ -87,7 +87,10 @@ class OccupancyWorld:
         return OccupancyValidityChecker(si, model)
 
     def draw(self, ax: Axes, robot: Robot) -> None:
-        """The cells as an image: free white, occupied black, unknown grey."""
+        """The cells as an image: free white, occupied black, unknown grey, each kind the
+        map has labelled for a legend."""
+        from matplotlib.patches import Rectangle
+
         (x0, y0), (x1, y1) = self.bounds
         ax.imshow(
             _COLOURS[self.cells.T],
@@ -96,8 +99,30 @@ class OccupancyWorld:
             interpolation="nearest",
             zorder=0,
         )
+        present = np.bincount(self.cells.ravel(), minlength=3) > 0
+        unknown = f"unknown ({'free' if self.allow_unknown else 'blocked'})"
+        for code, label in ((FREE, "free"), (OCCUPIED, "occupied"), (UNKNOWN, unknown)):
+            if present[code]:
+                # A patch of no size: it draws nothing and stands for the colour in a legend.
+                ax.add_patch(
+                    Rectangle((x0, y0), 0, 0, facecolor=_COLOURS[code], edgecolor="0.4",
+                              linewidth=0.5, label=label)
+                )  # fmt: skip
         if self.y_down and not ax.yaxis_inverted():
             ax.invert_yaxis()
+
+    def known_bounds(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """``((x_min, y_min), (x_max, y_max))`` of the cells that are not unknown (the
+        whole grid if every cell is unknown): the part of the map worth drawing."""
+        known = np.argwhere(self.cells != UNKNOWN)
+        if len(known) == 0:
+            return self.bounds
+        (x0, y0), r = self.grid.origin, self.resolution
+        low, high = known.min(axis=0), known.max(axis=0) + 1
+        return (
+            (float(x0 + low[0] * r), float(y0 + low[1] * r)),
+            (float(x0 + high[0] * r), float(y0 + high[1] * r)),
+        )
 
     def describe(self) -> str:
         """One line: kind, name, size, occupied and unknown cells."""
