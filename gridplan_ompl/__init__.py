@@ -1,21 +1,30 @@
-"""gridplan_ompl: grid planners for OMPL with FCL validity and TOPP-RA trajectories."""
+"""gridplan_ompl: grid planners for OMPL with FCL validity and TOPP-RA trajectories.
 
-from typing import Any
+The names below load on first use: ``import gridplan_ompl`` (which the ``gridplan``
+command does before anything else) costs nothing until one of them is asked for, so
+``gridplan --help`` needs neither numpy nor OMPL.
+"""
 
-from .collision import CollisionModel, FclValidityChecker
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
 from .errors import GridplanInputError
-from .planners import (
-    GridAStar,
-    GridPlanner,
-    JumpAStar,
-    JumpPointSearch,
-    ModifiedAStar,
-    SearchStats,
-    ThetaStar,
-)
-from .problem import make_setup
-from .robot import Robot, load_robot
-from .world import MeshWorld, Scenario, World, load_scenarios, load_world
+
+if TYPE_CHECKING:
+    from .collision import CollisionModel, FclValidityChecker
+    from .planners import (
+        GridAStar,
+        GridPlanner,
+        JumpAStar,
+        JumpPointSearch,
+        ModifiedAStar,
+        SearchStats,
+        ThetaStar,
+    )
+    from .problem import make_setup
+    from .robot import Robot, load_robot
+    from .trajectory import Trajectory, TrajectorySamples, TrajectoryState, time_parameterize
+    from .world import MeshWorld, Scenario, World, load_scenarios, load_world
 
 __all__ = [
     "CollisionModel",
@@ -42,14 +51,33 @@ __all__ = [
     "time_parameterize",
 ]
 
-# toppra imports matplotlib.pyplot: load the trajectory stage on first use, so planning
-# scripts do not pay for it at import.
-_TRAJECTORY_NAMES = {"Trajectory", "TrajectorySamples", "TrajectoryState", "time_parameterize"}
+# Where each name lives.
+_MODULES = {
+    "CollisionModel": "collision",
+    "FclValidityChecker": "collision",
+    "GridAStar": "planners",
+    "GridPlanner": "planners",
+    "JumpAStar": "planners",
+    "JumpPointSearch": "planners",
+    "ModifiedAStar": "planners",
+    "SearchStats": "planners",
+    "ThetaStar": "planners",
+    "make_setup": "problem",
+    "Robot": "robot",
+    "load_robot": "robot",
+    "Trajectory": "trajectory",
+    "TrajectorySamples": "trajectory",
+    "TrajectoryState": "trajectory",
+    "time_parameterize": "trajectory",
+    "MeshWorld": "world",
+    "Scenario": "world",
+    "World": "world",
+    "load_scenarios": "world",
+    "load_world": "world",
+}
 
 
 def __getattr__(name: str) -> Any:
-    if name in _TRAJECTORY_NAMES:
-        from . import trajectory
-
-        return getattr(trajectory, name)
+    if name in _MODULES:
+        return getattr(import_module(f".{_MODULES[name]}", __name__), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -14,6 +14,12 @@ from .errors import GridplanInputError
 
 Point = tuple[float, float]
 
+# The seed of the commands that draw random numbers, unless given one: the same command
+# gives the same files.
+DEFAULT_SEED = 1
+# OMPL's seeds are unsigned 32-bit numbers, and it ignores 0.
+MAX_SEED = 2**32 - 1
+
 
 def is_finite_number(value: object) -> bool:
     """Is ``value`` a real, finite number (and not a bool)?"""
@@ -52,6 +58,15 @@ def point(value: object, what: str) -> Point:
     if not (math.isfinite(x) and math.isfinite(y)):
         raise GridplanInputError(f"{what} must be finite, got ({x:g}, {y:g})")
     return (x, y)
+
+
+def seed(value: object) -> int:
+    """``value`` if it is a seed OMPL takes: a whole number from 1 to MAX_SEED."""
+    if not (isinstance(value, int) and not isinstance(value, bool) and 1 <= value <= MAX_SEED):
+        raise GridplanInputError(
+            f"the seed must be a whole number from 1 to {MAX_SEED}, got {value!r}"
+        )
+    return value
 
 
 def _hint(fix: str) -> str:

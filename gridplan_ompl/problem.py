@@ -1,5 +1,5 @@
-"""One call from a world, a robot and a query to a ready ``og.SimpleSetup``, and the seed
-of OMPL's random draws."""
+"""One call from a world, a robot and a query to a ready ``og.SimpleSetup``; the seed of
+OMPL's random draws; a planner status in words."""
 
 from __future__ import annotations
 
@@ -26,11 +26,6 @@ from .world import (
 
 # checkMotion steps at most this far between validity checks.
 MOTION_CHECK_STEP = 0.01
-# The seed of the commands that draw random numbers, unless given one: the same command
-# gives the same files.
-DEFAULT_SEED = 1
-# OMPL's seeds are unsigned 32-bit numbers, and it ignores 0.
-MAX_SEED = 2**32 - 1
 
 
 def make_setup(
@@ -106,7 +101,7 @@ def _state(si: ob.SpaceInformation, world: World, what: str, point: Point) -> ob
 
 
 def seed_ompl(seed: int) -> int:
-    """Seed OMPL's random numbers with ``seed`` (1 to 2^32 - 1) and return it: every
+    """Seed OMPL's random numbers with ``seed`` (see ``checks.seed``) and return it: every
     generator OMPL makes from now on (a sampling planner's, a PathSimplifier's) draws
     what this seed gives, in the order they are made, so the same calls in the same
     order draw the same numbers. Generators made before keep their own.
@@ -115,7 +110,7 @@ def seed_ompl(seed: int) -> int:
     deterministic sampling"): measured with OMPL 2.0.1, setting it then restarts the
     sequence all the same, so the message is silenced.
     """
-    checked_seed(seed)
+    checks.seed(seed)
     level = ou.getLogLevel()
     ou.setLogLevel(ou.LOG_NONE)
     try:
@@ -125,10 +120,18 @@ def seed_ompl(seed: int) -> int:
     return seed
 
 
-def checked_seed(seed: object) -> int:
-    """``seed`` if it is a seed OMPL takes (a whole number from 1 to 2^32 - 1)."""
-    if not (isinstance(seed, int) and not isinstance(seed, bool) and 1 <= seed <= MAX_SEED):
-        raise GridplanInputError(
-            f"the seed must be a whole number from 1 to {MAX_SEED}, got {seed!r}"
-        )
-    return seed
+# OMPL's PlannerStatus::asString says "Unknown status" for ABORT and INFEASIBLE (and for
+# UNKNOWN itself): these say what they mean.
+_STATUS_WORDS = {
+    ob.PlannerStatus.ABORT: "Aborted",
+    ob.PlannerStatus.INFEASIBLE: "Infeasible: no path exists",
+}
+
+
+def status_text(status: ob.PlannerStatus | int) -> str:
+    """A planner status in words (``Exact solution``, ``Timeout``, ``Infeasible: no path
+    exists``, ...), from a PlannerStatus or its number (as a benchmark log stores it)."""
+    if isinstance(status, ob.PlannerStatus):
+        status = status.getStatus().value
+    kind = ob.PlannerStatus.PlannerStatusType(status)
+    return _STATUS_WORDS.get(kind, ob.PlannerStatus(kind).asString())

@@ -27,7 +27,8 @@ from .errors import GridplanInputError
 from .grid import GridSpec, compute_grid_validity
 from .grid.directions import node_offsets
 from .planners import GridPlanner
-from .problem import make_setup, on_floor
+from .planners.base import SearchGraph
+from .problem import make_setup, on_floor, seed_ompl, status_text
 from .robot import Robot, load_robot
 from .trajectory.inputs import path_points
 from .world import MovingAIQuery, OccupancyWorld, Scenario, World
@@ -38,10 +39,13 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class QueryResult:
-    """What one solve found. ``path`` is the planner's path, ``(0, 2)`` when unsolved;
-    ``expanded`` counts a grid planner's expanded nodes (None for other planners)."""
+    """What one solve found. ``status`` is the planner's status in words
+    (``problem.status_text``), ``code`` its number; ``path`` is the planner's path,
+    ``(0, 2)`` when unsolved; ``expanded`` counts a grid planner's expanded nodes (None
+    for other planners)."""
 
     status: str
+    code: int
     solved: bool
     length: float
     expanded: int | None
@@ -103,12 +107,45 @@ class QuerySolver:
         solved = self.setup.haveExactSolutionPath()
         path = self.setup.getSolutionPath() if solved else None
         return QueryResult(
-            status=str(status),
+            status=status_text(status),
+            code=status.getStatus().value,
             solved=solved,
             length=path.length() if path is not None else math.nan,
             expanded=self.planner.stats.expanded if isinstance(self.planner, GridPlanner) else None,
             planning_time=elapsed,
             path=path_points(path) if path is not None else np.zeros((0, 2)),
+        )
+
+    def closed_region(self, start: Point, goal: Point) -> str | None:
+        """After a grid planner found no path from ``start`` to ``goal``: if no moves join
+        their regions of the free grid (so there is none to find), which of them lies in
+        a closed region, the smaller of the two, in words. None if they share a region,
+        before a search, or for another planner."""
+        planner = self.planner
+        if not isinstance(planner, GridPlanner):
+            return None
+        graph, expanded = planner.search_graph(), planner.expanded_cells()
+        if graph is None or len(expanded) == 0:
+            return None
+        spec = graph.spec
+        labels = connected_regions(graph.move_ok, spec.shape)
+        accepted = graph.accepted.ravel()
+        sizes = np.bincount(labels[accepted], minlength=labels.max() + 1)
+        # The search exhausted the start's region: every cell it expanded lies in it.
+        start_region = _region_at(graph, labels, tuple(expanded[0]))
+        goal_region = _region_at(graph, labels, goal)
+        if start_region is None or goal_region is None or goal_region == start_region:
+            return None
+        regions = {"start": sizes[start_region], "goal": sizes[goal_region]}
+        closed = min(regions, key=lambda end: regions[end])
+        other = "goal" if closed == "start" else "start"
+        area = spec.resolution**2
+        return (
+            f"the {closed} ({(start if closed == 'start' else goal)[0]:g}, "
+            f"{(start if closed == 'start' else goal)[1]:g}) lies in a closed region of "
+            f"{regions[closed]:,} free cells ({regions[closed] * area:.3g} m^2) that no move "
+            f"joins to the {other}'s region of {regions[other]:,} cells "
+            f"({regions[other] * area:.3g} m^2)"
         )
 
     def simplified(self, points: np.ndarray) -> og.PathGeometric:
@@ -122,10 +159,36 @@ class QuerySolver:
         return path
 
 
+def _region_at(graph: SearchGraph, labels: np.ndarray, point: Point) -> int | None:
+    """The region label of the grid cell ``point`` lies in, or of the nearest accepted cell
+    around it; None if there is none."""
+    spec = graph.spec
+    home = spec.cell_of(*point)
+    if home is None:
+        return None
+    around = [
+        (math.dist(spec.centre(i, j), point), i, j)
+        for i in range(home[0] - 1, home[0] + 2)
+        for j in range(home[1] - 1, home[1] + 2)
+        if 0 <= i < spec.shape[0] and 0 <= j < spec.shape[1] and graph.accepted[i, j]
+    ]
+    if not around:
+        return None
+    _, i, j = min(around)
+    return int(labels[graph.node((i, j))])
+
+
 def solve_queries(
-    world: OccupancyWorld, queries: Sequence[MovingAIQuery], planner: str, time_limit: float
+    world: OccupancyWorld,
+    queries: Sequence[MovingAIQuery],
+    planner: str,
+    time_limit: float,
+    seed: int | None = None,
 ) -> list[QueryResult]:
-    """Each query solved in turn on the map's own cells with one planner."""
+    """Each query solved in turn on the map's own cells with one planner; OMPL's random
+    numbers are seeded with ``seed`` first when given (``problem.seed_ompl``)."""
+    if seed is not None:
+        seed_ompl(seed)
     first = queries[0]
     solver = QuerySolver(
         world, load_robot(), planner, world.resolution, time_limit, first.start, first.goal
@@ -139,11 +202,13 @@ def solve_queries_on(
     queries: Sequence[MovingAIQuery],
     planner: str,
     time_limit: float,
+    seed: int | None = None,
 ) -> list[QueryResult]:
     """``solve_queries`` on a Dask cluster: the queries in as many contiguous chunks as the
     cluster runs tasks at once, each chunk on one worker, which loads the world with
     ``load_world()`` (a callable that pickles: ``functools.partial(load_movingai_map,
-    path)``) and builds its search graph once. The results come back in the queries' order.
+    path)``), seeds OMPL with ``seed`` if given and builds its search graph once. The
+    results come back in the queries' order.
     """
     from .cluster import Task, dask_client, run_tasks, worker_slots
 
@@ -153,7 +218,7 @@ def solve_queries_on(
             Task(
                 f"queries {chunk[0] + 1}-{chunk[-1] + 1} of {len(queries)}",
                 _solve_loaded,
-                (load_world, queries[chunk[0] : chunk[-1] + 1], planner, time_limit),
+                (load_world, queries[chunk[0] : chunk[-1] + 1], planner, time_limit, seed),
             )
             for chunk in chunks
         ]
@@ -166,9 +231,10 @@ def _solve_loaded(
     queries: Sequence[MovingAIQuery],
     planner: str,
     time_limit: float,
+    seed: int | None,
 ) -> list[QueryResult]:
     """One chunk, on its worker."""
-    return solve_queries(load_world(), queries, planner, time_limit)
+    return solve_queries(load_world(), queries, planner, time_limit, seed)
 
 
 def connected_regions(move_ok: np.ndarray, shape: tuple[int, int]) -> np.ndarray:

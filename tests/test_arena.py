@@ -3,6 +3,8 @@ browser (headless Chromium over loopback), and bad input gets a one-line error."
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
 import os
 import re
 import shutil
@@ -12,10 +14,14 @@ import sqlite3
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from importlib.util import find_spec
+from pathlib import Path
 
 import pytest
+import websockets
 
 from gridplan_ompl.benchmark import StudyConfig, run_study
 from gridplan_ompl.cli import main
@@ -161,3 +167,65 @@ def test_arena_refuses_a_missing_or_foreign_database_and_a_busy_port(tmp_path, c
         port = busy.getsockname()[1]
         taken = _refused(capsys, str(benchmark_db), "--port", str(port))
     assert f"port {port} on 127.0.0.1 is in use" in taken
+
+
+@pytest.fixture(scope="module")
+def small_database(tmp_path_factory) -> Path:
+    config = StudyConfig(
+        name="small", cases=("case3",), planners=("JumpAStar",), runs=1, time_limit=1.0,
+        out=tmp_path_factory.mktemp("arena"),
+    )  # fmt: skip
+    return run_study(config, show_progress=False).database
+
+
+def _start_arena(database: Path, port: int) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "gridplan_ompl.cli", "arena", str(database), "--port", str(port)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+    )  # fmt: skip
+
+
+def _after_one_ctrl_c(server: subprocess.Popen) -> tuple[int, str]:
+    """Exit status and stderr of ``server`` after one SIGINT (it must end within 30 s)."""
+    server.send_signal(signal.SIGINT)
+    try:
+        _, err = server.communicate(timeout=30)
+    finally:
+        _end_group(server)
+    return server.returncode, err
+
+
+def test_one_ctrl_c_stops_arena_while_it_starts(small_database):
+    port = _free_port()
+    server = _start_arena(small_database, port)
+    assert server.stdout is not None
+    # It prints this line just before the server starts.
+    assert server.stdout.readline().startswith("Planner Arena on http://127.0.0.1:")
+    status, err = _after_one_ctrl_c(server)
+    assert status in (0, 130) and "Traceback" not in err, err
+
+
+async def _open_session(port: int, opened: threading.Event) -> None:
+    """Keep a Shiny session open, as a browser tab does, until the server closes it."""
+    async with websockets.connect(f"ws://127.0.0.1:{port}/websocket/") as session:
+        await session.send('{"method": "init", "data": {}}')
+        opened.set()
+        with contextlib.suppress(websockets.ConnectionClosed):
+            async for _ in session:
+                pass
+
+
+def test_one_ctrl_c_stops_arena_with_a_session_open(small_database):
+    port = _free_port()
+    server = _start_arena(small_database, port)
+    try:
+        _wait_until_listening(port, server)
+        opened = threading.Event()
+        with ThreadPoolExecutor(1) as pool:
+            session = pool.submit(asyncio.run, _open_session(port, opened))
+            assert opened.wait(30), session.exception()
+            status, err = _after_one_ctrl_c(server)
+            session.result(timeout=30)  # the server closed it
+    finally:
+        _end_group(server)
+    assert status == 0 and "Traceback" not in err, err

@@ -4,10 +4,12 @@ bad options, and the progress bar (with an ETA in a terminal, silent in a pipe).
 from __future__ import annotations
 
 import argparse
+import json
 import re
 import subprocess
 import sys
 from importlib.metadata import version
+from pathlib import Path
 
 import pytest
 
@@ -82,3 +84,51 @@ def test_progress_bar_in_a_terminal_shows_runs_and_time_left(tmp_path):
     assert {name for name, _, _ in bars} == {"case3", "case3-paper-grid"}
     assert [done for _, done, _ in bars][-1] == "4"
     assert bars[-1][2] == "00:00"  # nothing left at the end
+
+
+HELP_IMPORTS = """
+import json, sys
+before = set(sys.modules)
+from gridplan_ompl.cli import main
+try:
+    main(sys.argv[1:] + ["--help"])
+except SystemExit:
+    pass
+print(json.dumps(sorted(set(sys.modules) - before)))
+"""
+
+
+@pytest.mark.parametrize(
+    "command", [[], *([name] for name in build_parser()._subparsers._group_actions[0].choices)]
+)
+def test_help_imports_nothing_but_the_standard_library_and_the_cli(command, tmp_path):
+    """--help answers at once: beyond the standard library it loads only the command
+    line and the study's names, none of numpy, OMPL, matplotlib or numba."""
+    run = subprocess.run(
+        [sys.executable, "-c", HELP_IMPORTS, *command], cwd=tmp_path, capture_output=True,
+        text=True, timeout=60, check=True,
+    )  # fmt: skip
+    assert run.stdout.startswith(f"usage: gridplan {' '.join(command)}".rstrip())
+    modules = json.loads(run.stdout.strip().splitlines()[-1])
+    outside = {
+        name.split(".")[0] for name in modules if name.split(".")[0] not in sys.stdlib_module_names
+    }
+    assert outside == {"gridplan_ompl"}, outside
+    ours = {name for name in modules if name.startswith("gridplan_ompl.")}
+    assert ours <= {"gridplan_ompl.errors", "gridplan_ompl.checks"} | {
+        name for name in ours if name.startswith(("gridplan_ompl.cli", "gridplan_ompl.benchmark"))
+    }
+    assert not {"gridplan_ompl.benchmark.study", "gridplan_ompl.benchmark.planners"} & ours
+
+
+def test_a_reader_that_goes_away_ends_the_command_quietly(tmp_path):
+    movingai = Path(__file__).parent / "data" / "movingai" / "arena.map.scen"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "gridplan_ompl.cli", "movingai", str(movingai), "--planner",
+         "GridAStar"],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    assert process.stdout is not None and process.stdout.readline().startswith("map ")
+    process.stdout.close()  # as `| head -1` does once it has its line
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 141 and err == ""

@@ -221,6 +221,119 @@ def test_plan_that_finds_no_path_writes_nothing(capsys, folder):
     )  # fmt: skip
     assert status == 1 and "no path found: nothing written" in stdout
     assert not out.exists() and not list(folder.glob(".gridplan-partial-*"))
+    # Said in words: the robot does not fit in the walled-in room, so the goal is invalid.
+    assert "status      Invalid goal" in stdout
+
+
+def test_an_unreachable_goal_is_said_so_with_the_end_that_is_shut_in(capsys, tmp_path):
+    # The corridor with a closed room of 16 x 18 free pixels in its right half.
+    pixels = corridor_pixels()
+    pixels[20:42, 50:70] = 0
+    pixels[22:40, 52:68] = 254
+    write_pgm(tmp_path / "room.pgm", pixels)
+    world = write_map_yaml(tmp_path / "room.yaml", "room.pgm")
+    inside = pixel_centre(59.5, 30.5)
+    out = tmp_path / "plan"
+    for planner, start, goal, shut in (
+        ("ModifiedAStar", CORRIDOR_START, inside, "goal"),
+        ("JumpAStar", inside, CORRIDOR_START, "start"),
+    ):
+        status, stdout, _ = _main(
+            capsys, "plan", "--world", world, _at("start", start), _at("goal", goal),
+            "--planner", planner, "--out", out,
+        )  # fmt: skip
+        assert status == 1 and not out.exists()
+        assert "status      Infeasible: no path exists" in stdout
+        why = re.search(
+            rf"^why         the {shut} \((\S+), (\S+)\) lies in a closed region of (\d+) free "
+            r"cells \(\S+ m\^2\) that no move joins to the \w+'s region of ([\d,]+) cells",
+            stdout, re.M,
+        )  # fmt: skip
+        assert why, stdout
+        assert (float(why[1]), float(why[2])) == pytest.approx(inside)
+        # At most the room's free pixels; the other end's region is the larger.
+        assert 1 <= int(why[3]) <= 16 * 18 < int(why[4].replace(",", ""))
+
+
+def test_negative_coordinates_read_with_or_without_an_equals_sign(capsys, folder):
+    assert CORRIDOR_START[0] < 0
+    start = f"{CORRIDOR_START[0]!r},{CORRIDOR_START[1]!r}"
+    goal = f"{CORRIDOR_GOAL[0]!r},{CORRIDOR_GOAL[1]!r}"
+    paths = []
+    for name, words in (("spaced", ["--start", start]), ("joined", [f"--start={start}"])):
+        out = folder / f"negative_{name}"
+        status, _, err = _main(
+            capsys, "plan", "--world", folder / "corridor.yaml", *words, "--goal", goal,
+            "--planner", "ModifiedAStar", "--out", out,
+        )  # fmt: skip
+        assert status == 0, err
+        paths.append(_read_path(out))
+    np.testing.assert_array_equal(paths[0], paths[1])
+    np.testing.assert_allclose(paths[0][0], CORRIDOR_START)
+
+
+def test_show_writes_the_format_out_names_into_a_folder_or_refuses_it(capsys, folder, tmp_path):
+    world = ["show", "--world", folder / "corridor.yaml"]
+    for name, magic in (("map.png", b"\x89PNG"), ("map.svg", b"<?xml"), ("map.pdf", b"%PDF")):
+        assert _main(capsys, *world, "--out", tmp_path / name)[0] == 0
+        assert (tmp_path / name).read_bytes().startswith(magic), name
+    (tmp_path / "pictures").mkdir()
+    for out in (tmp_path / "pictures", tmp_path / "new_folder"):
+        status, stdout, _ = _main(capsys, *world, "--out", out)
+        assert status == 0 and f"wrote      {out / 'corridor.png'}" in stdout
+        assert (out / "corridor.png").read_bytes().startswith(b"\x89PNG")
+    status, _, err = _main(capsys, *world, "--out", tmp_path / "map.jpg")
+    assert status == 2 and len(err.strip().splitlines()) == 1
+    assert "--out" in err and "map.jpg" in err and ".png, .svg, .pdf, not .jpg" in err
+    assert not (tmp_path / "map.jpg").exists()
+    status, _, err = _main(capsys, "plan", "--case", "case3", "--out", tmp_path / "plan.svg")
+    assert status == 2 and "names a .svg file, but this command writes a folder" in err
+    assert not (tmp_path / "plan.svg").exists()
+
+
+BROKEN = {
+    "faces.obj": (b"v 0 0 0\nf 1 2 3\n", "a face refers to a vertex the file does not have"),
+    "header.ply": (
+        b"ply\nformat ascii 1.0\nelement vertex 1\nend_header\n1\n",
+        "lacks the element or property",
+    ),
+    "open.stl": (
+        b"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+        b"vertex 0 1 0\nendloop\nendfacet\nendsolid a\n",
+        "components are not watertight",
+    ),
+    "empty.map": (b"type octile\nheight 0\nwidth 0\nmap\n", "says 0 x 0 cells"),
+    "bytes.yaml": (b"\xff\xfe\x00", "is not valid YAML"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BROKEN))
+def test_a_malformed_world_file_is_one_line_naming_it_and_its_fault(capsys, tmp_path, name):
+    content, fault = BROKEN[name]
+    (tmp_path / name).write_bytes(content)
+    status, _, err = _main(capsys, "show", "--world", tmp_path / name, "--out", tmp_path / "o.png")
+    assert status == 2 and len(err.strip().splitlines()) == 1, err
+    assert str(tmp_path / name) in err and fault in err
+    assert "Traceback" not in err and not (tmp_path / "o.png").exists()
+
+
+@pytest.mark.parametrize(
+    ("content", "fault"),
+    [
+        (b"\xff\xfe\x00", "is not a text file"),
+        (b"a: {start: [1, 2]\nb: [", "is not valid YAML: "),
+        (b"a: {start: [1, 2], goal: [1, 2, 3]}\n", "a.goal must be an (x, y) pair"),
+        (b"- 1\n", "must map scenario names to {start, goal} entries"),
+    ],
+)
+def test_a_malformed_scenario_file_is_one_line_naming_it_and_its_fault(
+    capsys, tmp_path, content, fault
+):
+    scenarios = tmp_path / "scenarios.yaml"
+    scenarios.write_bytes(content)
+    status, _, err = _main(capsys, "show", "--scenarios", scenarios, "--out", tmp_path / "o.png")
+    assert status == 2 and len(err.strip().splitlines()) == 1, err
+    assert str(scenarios) in err and fault in err
 
 
 def test_plan_replaces_an_existing_folder_only_with_force(capsys, folder):

@@ -1,21 +1,40 @@
-"""Planner-comparison studies: OMPL Benchmark logs, Planner Arena databases, Table I, figures."""
+"""Planner-comparison studies: OMPL Benchmark logs, Planner Arena databases, Table I, figures.
 
-from .recorder import run_benchmark
-from .study import (
+The study's configuration and names (``config``) import neither numpy nor OMPL; the rest
+loads on first use.
+"""
+
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
+from .config import (
     DEFAULT_CASES,
     DEFAULT_PLANNERS,
     MAX_DEFAULT_CASES,
-    PLANNER_FACTORIES,
+    PLANNER_NAMES,
     StudyConfig,
-    run_study,
 )
+
+if TYPE_CHECKING:
+    from .planners import PLANNER_FACTORIES
+    from .recorder import run_benchmark
+    from .study import run_study
 
 __all__ = [
     "DEFAULT_CASES",
     "DEFAULT_PLANNERS",
     "MAX_DEFAULT_CASES",
     "PLANNER_FACTORIES",
+    "PLANNER_NAMES",
     "StudyConfig",
     "run_benchmark",
     "run_study",
 ]
+
+_MODULES = {"PLANNER_FACTORIES": "planners", "run_benchmark": "recorder", "run_study": "study"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _MODULES:
+        return getattr(import_module(f".{_MODULES[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -14,7 +14,8 @@ from .paper import PAPER_PLANNERS
 PlannerFactory = Callable[[ob.SpaceInformation, float], ob.Planner]
 
 
-# Each planner's getName() is its key here: the name a user types is the name every output shows.
+# Each planner's getName() is its key here: the name a user types is the name every output
+# shows. The keys are config.PLANNER_NAMES, in its order.
 PLANNER_FACTORIES: dict[str, PlannerFactory] = {
     "GridAStar": lambda si, resolution: GridAStar(si, resolution=resolution),
     "ModifiedAStar": lambda si, resolution: ModifiedAStar(si, resolution=resolution),

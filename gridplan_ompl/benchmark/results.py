@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..problem import status_text
+
 # Database columns (OMPL replaces spaces in property names by underscores).
 COLUMNS = {
     "solved": "solved",
@@ -32,7 +34,8 @@ class PlannerRuns:
 
     ``paper_grid`` tells the study's experiments on the paper's grid (Table I only) from
     the main ones, and ``paper_case`` the paper's own cases (whose Table I numbers it
-    gives) from any other; ``statuses`` are OMPL's status labels, one per run.
+    gives) from any other; ``statuses`` are the runs' planner statuses in words
+    (``problem.status_text``: the log's own labels say "Unknown status" for INFEASIBLE).
     """
 
     case: str
@@ -70,12 +73,10 @@ def read_runs(database: Path) -> list[PlannerRuns]:
         selected = [f"runs.{c}" if c in present else "NULL" for c in COLUMNS.values()]
         rows = connection.execute(
             "SELECT experiments.id, experiments.scenario, experiments.grid_resolution, "
-            "experiments.paper_grid, experiments.paper_case, plannerConfigs.name, "
-            "enums.description, "
+            "experiments.paper_grid, experiments.paper_case, plannerConfigs.name, runs.status, "
             f"{', '.join(selected)} FROM runs "
             "JOIN experiments ON runs.experimentid = experiments.id "
             "JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id "
-            "LEFT JOIN enums ON enums.name = 'status' AND enums.value = runs.status "
             "ORDER BY experiments.id, plannerConfigs.id, runs.id"
         ).fetchall()
     groups: dict[tuple, list[tuple]] = {}
@@ -96,7 +97,7 @@ def read_runs(database: Path) -> list[PlannerRuns]:
                 key: np.array([np.nan if v is None else v for v in column], dtype=float)
                 for key, column in zip(COLUMNS, list(zip(*runs, strict=True))[1:], strict=True)
             },
-            statuses=tuple(status or "Unknown status" for status, *_ in runs),
+            statuses=tuple(status_text(int(status)) for status, *_ in runs),
         )
         for (_, case, resolution, paper_grid, paper_case, planner), runs in groups.items()
     ]

@@ -27,11 +27,11 @@ from ompl import base as ob
 from ompl import tools as ot
 from tqdm import tqdm
 
-from ..checks import positive_number
+from ..checks import positive_number, seed
 from ..cluster import Cluster, Task
 from ..errors import GridplanInputError
 from ..grid import GridSpec
-from ..problem import DEFAULT_SEED, checked_seed, make_setup, seed_ompl
+from ..problem import make_setup, seed_ompl
 from ..resources import default_scenarios_file, default_world_file
 from ..robot import Robot, load_robot
 from ..staging import staged_folder
@@ -44,6 +44,7 @@ from ..world import (
     own_scenarios,
     write_scenarios,
 )
+from .config import DEFAULT_CASES, MAX_DEFAULT_CASES, StudyConfig
 from .distributed import run_experiments
 from .figures import write_figures
 from .interrupts import DeferredInterrupt
@@ -54,44 +55,6 @@ from .table import write_table
 
 if TYPE_CHECKING:
     from ..trajectory import Trajectory
-
-# The lab's cases, the paper's three; another world's study takes every scenario of its
-# file, if there are at most MAX_DEFAULT_CASES of them.
-DEFAULT_CASES = ("case1", "case2", "case3")
-MAX_DEFAULT_CASES = 20
-DEFAULT_PLANNERS = tuple(PLANNER_FACTORIES)
-
-
-@dataclass(frozen=True)
-class StudyConfig:
-    """What to compare, where. Outputs go to ``out / name``.
-
-    ``world`` is a world file (None: the shipped lab) and ``scenarios`` its scenario file
-    (None: the one beside the world file; a world other than the lab without one needs
-    ``scenarios`` or ``random_queries``). ``cases`` None means the lab's three cases, or
-    every scenario of another file. ``random_queries`` N draws N queries instead
-    (``queries.random_scenarios``, with ``seed``). ``resolution`` None is the world's own
-    (``default_resolution``: 5 cm on a mesh, a map's cell size), and ``name`` None the
-    world's name. ``seed`` seeds OMPL's random numbers and the random queries.
-    ``simulate`` drives every solved run's trajectory in MuJoCo with the tracking
-    controller and records how far the robot strayed and what it touched.
-    """
-
-    name: str | None = None
-    cases: tuple[str, ...] | None = None
-    planners: tuple[str, ...] = DEFAULT_PLANNERS
-    runs: int = 10
-    time_limit: float = 5.0
-    memory_limit_mb: float = 4096.0
-    resolution: float | None = None
-    out: Path = Path("results")
-    force: bool = False
-    world: Path | None = None
-    scenarios: Path | None = None
-    allow_unknown: bool = False
-    simulate: bool = False
-    random_queries: int | None = None
-    seed: int = DEFAULT_SEED
 
 
 @dataclass
@@ -189,7 +152,7 @@ def _resolve(config: StudyConfig) -> _Study:
     if not (isinstance(config.runs, int) and config.runs >= 1):
         raise GridplanInputError(f"runs must be a whole number >= 1, got {config.runs!r}")
     positive_number(config.time_limit, "time limit (s)")
-    checked_seed(config.seed)
+    seed(config.seed)
     name = config.name if config.name is not None else world.name
     if not name or "/" in name or name.startswith("."):
         raise GridplanInputError(f"study name {name!r} must be a plain folder name")

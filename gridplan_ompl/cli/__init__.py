@@ -2,6 +2,8 @@
 
 A command module offers ``add_parser(commands)``, which registers the subcommand and sets
 ``run`` (a function of the parsed arguments returning the exit status) as its default.
+The modules import only what describing their options needs, so ``gridplan --help`` and
+every command's ``--help`` start no numpy, OMPL or matplotlib: ``run`` imports those.
 """
 
 from __future__ import annotations
@@ -9,12 +11,28 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from importlib.metadata import version
+from collections.abc import Sequence
+from typing import Any
 
 from ..errors import GridplanInputError, GridplanTaskError
 from . import arena, compare, export_gazebo, movingai, plan, show, simulate
+from .options import joined_points
 
 COMMANDS = (plan, show, movingai, simulate, compare, arena, export_gazebo)
+
+
+class _Version(argparse.Action):
+    """``--version``: the installed version, read only when asked for (reading package
+    metadata costs a ``--help`` a tenth of a second)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: Any) -> None:
+        super().__init__(option_strings, dest=argparse.SUPPRESS, nargs=0, **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, *_: object) -> None:
+        from importlib.metadata import version
+
+        print(f"gridplan {version('gridplan-ompl')}")
+        parser.exit()
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -22,9 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="gridplan",
         description="Grid planners for OMPL on a TurtleBot2 in the paper's lab, and beyond.",
     )
-    parser.add_argument(
-        "--version", action="version", version=f"gridplan {version('gridplan-ompl')}"
-    )
+    parser.add_argument("--version", action=_Version, help="show the version and exit")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in COMMANDS:
         command.add_parser(commands)
@@ -32,7 +48,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    args = build_parser().parse_args(joined_points(sys.argv[1:] if argv is None else argv))
     try:
         return args.run(args)
     except (GridplanInputError, GridplanTaskError) as err:
@@ -41,6 +57,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"\ngridplan {args.command}: interrupted; nothing was written", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The reader of our output went away (| head): nothing more to say, to anyone.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
 
 
 def console_main() -> None:

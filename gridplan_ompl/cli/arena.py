@@ -20,6 +20,10 @@ from ..errors import GridplanInputError
 HOST = "127.0.0.1"
 DEFAULT_PORT = 8888  # Planner Arena's own
 DEFAULT_DATABASE = Path("results/ace_lab/ace_lab.db")  # gridplan compare's default study
+# On Ctrl-C uvicorn waits for open connections and running requests to finish, without
+# end by default: a browser's session or a request still being answered would hold the
+# server up. It waits this long at most (s).
+SHUTDOWN_GRACE = 2
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -62,7 +66,13 @@ def run(args: argparse.Namespace) -> int:
     # Ctrl-C is how it ends: uvicorn shuts the server down, then raises it again.
     with contextlib.suppress(KeyboardInterrupt):
         # shiny declares run_app None where it cannot serve (Pyodide); here it can.
-        run_app(app, host=HOST, port=args.port, log_level="warning")  # type: ignore[misc]
+        run_app(  # type: ignore[misc]
+            app,
+            host=HOST,
+            port=args.port,
+            log_level="warning",
+            timeout_graceful_shutdown=SHUTDOWN_GRACE,
+        )
     return 0
 
 

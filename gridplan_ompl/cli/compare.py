@@ -6,7 +6,13 @@ import argparse
 import time
 from pathlib import Path
 
-from .options import add_cluster_options, add_seed_option, add_world_options, cluster_option
+from .options import (
+    add_cluster_options,
+    add_seed_option,
+    add_world_options,
+    cluster_option,
+    output_folder,
+)
 
 # --quick: runs per planner and case, seconds per run.
 QUICK_RUNS, QUICK_TIME_LIMIT = 2, 1.0
@@ -115,6 +121,7 @@ def run(args: argparse.Namespace) -> int:
     from ..benchmark import StudyConfig, run_study
 
     ou.setLogLevel(ou.LOG_ERROR)
+    output_folder(args.out, "the study folders")
     cluster = cluster_option(args)
     runs, time_limit = (
         (QUICK_RUNS, QUICK_TIME_LIMIT) if args.quick else (StudyConfig.runs, StudyConfig.time_limit)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from .options import WORLD_HELP, add_name_option, load_world_option
+from .options import WORLD_HELP, add_name_option, load_world_option, output_folder
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -51,6 +51,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..gazebo import export_gazebo
 
+    output_folder(args.out, "world.sdf, the world's mesh, the robot's URDF, commands.csv")
     world = load_world_option(args)
     height = {} if args.wall_height is None else {"wall_height": args.wall_height}
     export = export_gazebo(

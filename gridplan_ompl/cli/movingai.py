@@ -3,13 +3,20 @@
 from __future__ import annotations
 
 import argparse
-import functools
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ..queries import QueryResult, solve_queries, solve_queries_on
-from ..world import MovingAIQuery, load_movingai_map, load_movingai_queries
-from ..world.movingai import check_queries_fit, length_format, map_beside
-from .options import add_cluster_options, add_planner_option, cluster_option, describe_world
+from .options import (
+    add_cluster_options,
+    add_planner_option,
+    add_seed_option,
+    cluster_option,
+    describe_world,
+)
+
+if TYPE_CHECKING:
+    from ..queries import QueryResult
+    from ..world import MovingAIQuery
 
 # Planners whose paths are optimal under the benchmark's rules (8-connected, no corner
 # cutting). GridAStar cuts corners, JumpAStar jumps and the others take any angle, so
@@ -58,11 +65,18 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         metavar="S",
         help="seconds each query may take (default: %(default)g)",
     )
+    add_seed_option(movingai, "OMPL's random numbers (a sampling planner's)")
     add_cluster_options(movingai, "the queries, in one contiguous chunk per worker")
 
 
 def run(args: argparse.Namespace) -> int:
+    import functools
+
     from ompl import util as ou
+
+    from ..queries import solve_queries, solve_queries_on
+    from ..world import load_movingai_map, load_movingai_queries
+    from ..world.movingai import check_queries_fit, length_format, map_beside
 
     ou.setLogLevel(ou.LOG_ERROR)
     cluster = cluster_option(args)
@@ -73,10 +87,10 @@ def run(args: argparse.Namespace) -> int:
     print(f"map         {describe_world(world)}")
     print(f"planner     {args.planner}, {len(queries)} queries from {args.scenarios}")
     if cluster is None:
-        results = solve_queries(world, queries, args.planner, args.time_limit)
+        results = solve_queries(world, queries, args.planner, args.time_limit, args.seed)
     else:
         load = functools.partial(load_movingai_map, map_file.resolve())
-        results = solve_queries_on(cluster, load, queries, args.planner, args.time_limit)
+        results = solve_queries_on(cluster, load, queries, args.planner, args.time_limit, args.seed)
     pairs = list(zip(queries, results, strict=True))
     matches = [result.solved and query.matches(result.length) for query, result in pairs]
     mismatches = [pair for pair, match in zip(pairs, matches, strict=True) if not match]

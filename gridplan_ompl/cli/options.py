@@ -1,5 +1,9 @@
-"""Options several commands share (the world, its scenarios, the planner, a Dask cluster)
-and writing a figure all or nothing."""
+"""Options several commands share (the world, its scenarios, the planner, a Dask cluster,
+the seed, where output goes) and writing a figure all or nothing.
+
+Building the parser imports nothing heavy (numpy, OMPL, matplotlib): ``--help`` answers
+at once. What the options need to be acted on is imported where they are.
+"""
 
 from __future__ import annotations
 
@@ -7,25 +11,19 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..benchmark.planners import PLANNER_FACTORIES
-from ..checks import Point, point
-from ..cluster import Cluster
+from ..benchmark.config import PLANNER_NAMES
+from ..checks import DEFAULT_SEED, Point, point
 from ..errors import GridplanInputError
-from ..problem import DEFAULT_SEED
-from ..staging import staged_file
-from ..world import (
-    OccupancyWorld,
-    World,
-    floor_text,
-    load_scenarios,
-    load_world,
-    own_scenarios,
-)
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from ..cluster import Cluster
+    from ..world import World
+
 FIGURE_DPI = 120
+# The picture formats a figure is written in, named by --out's suffix.
+FIGURE_FORMATS = ("png", "svg", "pdf")
 WORLD_HELP = (
     "world file: a triangle mesh (.stl, .obj, .ply, ...), a ROS map_server map (.yaml "
     "beside its image) or a MovingAI map (.map; x = column, y = row from the top-left "
@@ -72,7 +70,7 @@ def add_planner_option(parser: argparse.ArgumentParser, default: str) -> None:
         "--planner",
         default=default,
         metavar="NAME",
-        help=f"one of {', '.join(PLANNER_FACTORIES)} (default: %(default)s)",
+        help=f"one of {', '.join(PLANNER_NAMES)} (default: %(default)s)",
     )
 
 
@@ -98,11 +96,15 @@ def cluster_option(args: argparse.Namespace) -> Cluster | None:
     """The cluster ``--workers`` or ``--scheduler`` names; None: run in this process."""
     if args.workers is None and args.scheduler is None:
         return None
+    from ..cluster import Cluster
+
     return Cluster(workers=args.workers, scheduler=args.scheduler)
 
 
 def load_world_option(args: argparse.Namespace) -> World:
     """The world named by ``--world`` (the lab when absent), named ``--name`` if given."""
+    from ..world import load_world
+
     world = load_world(args.world, allow_unknown=args.allow_unknown)
     name = getattr(args, "name", None)
     if name is not None:
@@ -114,11 +116,15 @@ def load_world_option(args: argparse.Namespace) -> World:
 
 def scenario_file(args: argparse.Namespace, world: World) -> Path | None:
     """``--scenarios``, else the scenario file beside the world file, else None."""
+    from ..world import own_scenarios
+
     return args.scenarios if args.scenarios is not None else own_scenarios(world.source)
 
 
 def describe_world(world: World) -> str:
     """One line about the world: a map's own description, else a mesh's floor."""
+    from ..world import OccupancyWorld, floor_text
+
     if isinstance(world, OccupancyWorld):
         return world.describe()
     return f"mesh {world.name!r}: floor {floor_text(world)}"
@@ -131,10 +137,41 @@ def parse_point(text: str | None, what: str) -> Point | None:
     return point(text.split(","), f"{what} (give X,Y, e.g. 1.5,2)")
 
 
+def figure_path(out: Path | None, name: str, default_folder: Path) -> Path:
+    """The file a figure goes to: ``--out`` if it names a file of one of FIGURE_FORMATS,
+    ``<out>/<name>.png`` if it names a folder (one that exists, or a path without a
+    suffix), ``<default_folder>/<name>.png`` without ``--out``. Any other suffix is
+    refused by name."""
+    if out is None:
+        return default_folder / f"{name}.png"
+    if out.is_dir() or not out.suffix:
+        return out / f"{name}.png"
+    if out.suffix.lower().lstrip(".") not in FIGURE_FORMATS:
+        raise GridplanInputError(
+            f"--out {out}: a figure is written as {', '.join(f'.{f}' for f in FIGURE_FORMATS)}"
+            f", not {out.suffix}; give a file with one of these, or a folder"
+        )
+    return out
+
+
+def output_folder(out: Path, writes: str) -> Path:
+    """``--out`` of a command that writes a folder (``writes`` says what it holds): a
+    path that names a picture file is refused, since the folder would be named so."""
+    if out.suffix.lower().lstrip(".") in FIGURE_FORMATS:
+        raise GridplanInputError(
+            f"--out {out} names a {out.suffix} file, but this command writes a folder "
+            f"({writes}); give a folder, e.g. --out {out.with_suffix('')}"
+        )
+    return out
+
+
 def save_figure(figure: Figure, path: Path, dpi: int = FIGURE_DPI) -> None:
-    """Write a figure as PNG to ``path``, all or nothing."""
+    """Write a figure to ``path``, all or nothing, in the format its suffix names (one of
+    FIGURE_FORMATS)."""
+    from ..staging import staged_file
+
     with staged_file(path) as staging:
-        figure.savefig(staging, dpi=dpi, format="png")
+        figure.savefig(staging, dpi=dpi, format=path.suffix.lower().lstrip("."))
 
 
 def add_query_options(parser: argparse.ArgumentParser) -> None:
@@ -142,8 +179,8 @@ def add_query_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--start",
         metavar="X,Y",
-        help="start position in metres (cells on a MovingAI map); write --start=X,Y when X "
-        "is negative",
+        help="start position in metres (cells on a MovingAI map), e.g. --start 1.5,2 or "
+        "--start -1.5,-2",
     )
     parser.add_argument("--goal", metavar="X,Y", help="goal position, as --start")
     parser.add_argument(
@@ -156,6 +193,8 @@ def add_query_options(parser: argparse.ArgumentParser) -> None:
 
 def query_points(args: argparse.Namespace, world: World) -> tuple[Point, Point]:
     """Start and goal from --start/--goal, completed from --case's scenario."""
+    from ..world import load_scenarios
+
     start, goal = parse_point(args.start, "--start"), parse_point(args.goal, "--goal")
     if args.case is not None:
         path = scenario_file(args, world)
@@ -179,3 +218,23 @@ def query_points(args: argparse.Namespace, world: World) -> tuple[Point, Point]:
     if start is None or goal is None:
         raise GridplanInputError("give --start X,Y and --goal X,Y, or --case NAME")
     return start, goal
+
+
+# Options whose value is a point, which may start with a minus sign.
+POINT_OPTIONS = ("--start", "--goal")
+
+
+def joined_points(argv: list[str]) -> list[str]:
+    """``argv`` with ``--start -1.5,2`` written ``--start=-1.5,2``: argparse would read a
+    value that starts with a minus sign and is not a plain number as an option."""
+    joined: list[str] = []
+    k = 0
+    while k < len(argv):
+        word, value = argv[k], argv[k + 1] if k + 1 < len(argv) else ""
+        if word in POINT_OPTIONS and value[:1] == "-" and value[1:2] in (*"0123456789", "."):
+            joined.append(f"{word}={value}")
+            k += 2
+        else:
+            joined.append(word)
+            k += 1
+    return joined

@@ -6,37 +6,30 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import numpy as np
-from ompl import base as ob
-
-from ..checks import Point
 from ..errors import GridplanInputError
-from ..planners import GridPlanner
-from ..queries import QueryResult, QuerySolver
-from ..robot import Robot, load_robot
-from ..staging import staged_folder
-from ..trajectory import time_parameterize
-from ..trajectory.inputs import path_points
-from ..world import (
-    World,
-    default_resolution,
-    draw_footprint,
-    floor_plan_figure,
-    footprint_radius,
-)
 from .options import (
     FIGURE_DPI,
     add_planner_option,
     add_query_options,
+    add_seed_option,
     add_world_options,
     describe_world,
     load_world_option,
+    output_folder,
     query_points,
 )
 
 if TYPE_CHECKING:
+    import numpy as np
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from ompl import base as ob
+
+    from ..checks import Point
+    from ..planners import GridPlanner
+    from ..queries import QueryResult
+    from ..robot import Robot
+    from ..world import World
 
 DEFAULT_PLANNER = "JumpAStar"
 DEFAULT_TIME_LIMIT = 10.0
@@ -88,12 +81,25 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "yet unless --force (default: %(default)s)",
     )
     plan.add_argument("--force", action="store_true", help="replace an existing --out folder")
+    add_seed_option(plan, "OMPL's random numbers (the path simplification, a sampling planner)")
 
 
 def run(args: argparse.Namespace) -> int:
+    import numpy as np
     from ompl import util as ou
 
+    from ..planners import GridPlanner
+    from ..problem import seed_ompl
+    from ..queries import QuerySolver
+    from ..robot import load_robot
+    from ..staging import staged_folder
+    from ..trajectory import time_parameterize
+    from ..trajectory.inputs import path_points
+    from ..world import default_resolution
+
     ou.setLogLevel(ou.LOG_ERROR)
+    seed_ompl(args.seed)
+    output_folder(args.out, ", ".join(OUTPUTS))
     if args.out.exists() and not args.force:  # before planning, not after it
         raise GridplanInputError(f"folder {args.out} already exists; {OUT_FIX}")
     world = load_world_option(args)
@@ -111,6 +117,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"expanded    {expanded}")
     print(f"planning    {result.planning_time:.3f} s")
     if not result.solved:
+        closed = solver.closed_region(start, goal)
+        if closed is not None:
+            print(f"why         {closed}")
         print("no path found: nothing written")
         return 1
     print(f"length      {result.length:.3f} m ({len(result.path)} waypoints)")
@@ -140,6 +149,11 @@ def plan_figure(
     goal: Point,
 ) -> Figure:
     """The floor plan with the expanded cells, the path and the robot at start and goal."""
+    import numpy as np
+
+    from ..planners import GridPlanner
+    from ..world import draw_footprint, floor_plan_figure, footprint_radius
+
     title = f"{planner.getName()} on {world.name}: length {result.length:.3f}"
     if result.expanded is not None:
         title += f", {result.expanded} expanded nodes"
@@ -163,6 +177,8 @@ def plan_figure(
 
 def _draw_expanded(ax: Axes, planner: GridPlanner) -> None:
     """The cells the last search expanded, as a translucent raster over the floor plan."""
+    import numpy as np
+
     graph = planner.search_graph()
     centres = planner.expanded_cells()
     if graph is None or len(centres) == 0:

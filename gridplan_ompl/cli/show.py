@@ -7,19 +7,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..errors import GridplanInputError
-from ..robot import Robot, load_robot
-from ..world import (
-    Scenario,
-    World,
-    draw_footprint,
-    floor_plan_figure,
-    footprint_radius,
-    load_scenarios,
-)
 from .options import (
+    FIGURE_FORMATS,
     add_name_option,
     add_world_options,
     describe_world,
+    figure_path,
     load_world_option,
     save_figure,
     scenario_file,
@@ -27,6 +20,9 @@ from .options import (
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
+
+    from ..robot import Robot
+    from ..world import Scenario, World
 
 # Scenarios drawn unless --queries chooses: beyond this many the picture is a tangle.
 MAX_DRAWN = 20
@@ -52,7 +48,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         type=Path,
         default=None,
         metavar="FILE",
-        help="PNG to write, replaced if it exists (default: results/<world name>.png)",
+        help=f"picture to write, replaced if it exists: a file whose suffix names its format "
+        f"({', '.join(FIGURE_FORMATS)}), or a folder, which gets <world name>.png "
+        "(default: results/<world name>.png)",
     )
     add_name_option(show, "the picture's title and default file")
     show.add_argument(
@@ -66,7 +64,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..robot import load_robot
+    from ..world import load_scenarios
+
     world = load_world_option(args)
+    out = figure_path(args.out, world.name, Path("results"))
     path = scenario_file(args, world)
     scenarios = list(load_scenarios(path).values()) if path is not None else []
     if path is None and args.queries is not None:
@@ -77,7 +79,6 @@ def run(args: argparse.Namespace) -> int:
     chosen = _chosen(args.queries, len(scenarios))
     drawn = scenarios[chosen]
     robot = load_robot()
-    out = args.out if args.out is not None else Path("results") / f"{world.name}.png"
     save_figure(show_figure(world, robot, drawn), out)
     print(f"world      {describe_world(world)}")
     if path is None:
@@ -119,6 +120,8 @@ def show_figure(world: World, robot: Robot, scenarios: list[Scenario]) -> Figure
     of its own colour and labelled with its name at the start."""
     import matplotlib
     import numpy as np
+
+    from ..world import draw_footprint, floor_plan_figure, footprint_radius
 
     points = np.array([p for scenario in scenarios for p in scenario]).reshape(-1, 2)
     figure, ax = floor_plan_figure(

@@ -9,8 +9,10 @@ from typing import TYPE_CHECKING
 from .options import (
     add_planner_option,
     add_query_options,
+    add_seed_option,
     add_world_options,
     load_world_option,
+    output_folder,
     query_points,
 )
 
@@ -77,11 +79,13 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="folder to write (default: %(default)s)",
     )
     simulate.add_argument("--force", action="store_true", help="replace an existing OUT folder")
+    add_seed_option(simulate, "OMPL's random numbers (the path simplification, a sampling planner)")
 
 
 def run(args: argparse.Namespace) -> int:
     from ompl import util as ou
 
+    from ..problem import seed_ompl
     from ..robot import load_robot
     from ..simulation import build_model, planned_clearance, simulate_trajectory
     from ..simulation.controllers import controller_named
@@ -89,6 +93,8 @@ def run(args: argparse.Namespace) -> int:
     from ..staging import staged_folder
 
     ou.setLogLevel(ou.LOG_ERROR)
+    seed_ompl(args.seed)
+    output_folder(args.out, "executed.csv, simulate.json, simulate.png")
     controller_named(args.controller)  # refused before the planning starts
     # Staged first, so an existing OUT is refused before the planning starts.
     with staged_folder(args.out, args.force, "choose another --out or pass --force") as staging:
@@ -136,7 +142,9 @@ def _plan(args: argparse.Namespace, world: World, robot: Robot) -> tuple[Traject
     )
     result = solver.solve(start, goal)
     if not result.solved:
-        raise GridplanInputError(f"{args.planner} found no path: {result.status}")
+        closed = solver.closed_region(start, goal)
+        why = f" ({closed})" if closed is not None else ""
+        raise GridplanInputError(f"{args.planner} found no path: {result.status}{why}")
     path = solver.simplified(result.path)
     trajectory = time_parameterize(path, robot, mode="smooth", si=solver.si)
     query = {
@@ -146,5 +154,6 @@ def _plan(args: argparse.Namespace, world: World, robot: Robot) -> tuple[Traject
         "planner": args.planner,
         "resolution": resolution,
         "safety_margin": margin,
+        "seed": args.seed,
     }
     return trajectory, query

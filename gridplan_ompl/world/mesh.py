@@ -99,7 +99,22 @@ def _trimesh_file(path: Path) -> trimesh.Trimesh:
     try:
         mesh = trimesh.load(path, force="mesh")
     except Exception as err:  # trimesh raises many types for unreadable files
-        raise GridplanInputError(f"world mesh {path} could not be read: {err}") from None
+        raise GridplanInputError(
+            f"world mesh {path} could not be read as {path.suffix.lstrip('.').upper()}: "
+            f"{_trimesh_fault(err)}"
+        ) from None
     if not isinstance(mesh, trimesh.Trimesh):
         raise GridplanInputError(f"world mesh {path} holds no triangles")
     return mesh
+
+
+def _trimesh_fault(err: Exception) -> str:
+    """What is wrong with a file trimesh failed to read, in words: its readers raise
+    whatever their parsing hit (an IndexError for a face whose vertex the file lacks, a
+    KeyError for a missing PLY property)."""
+    said = " ".join(str(err).split()) or type(err).__name__
+    if isinstance(err, IndexError):
+        return f"a face refers to a vertex the file does not have ({said})"
+    if isinstance(err, KeyError):
+        return f"it lacks the element or property {said} its format needs"
+    return said

@@ -84,6 +84,10 @@ def load_movingai_map(path: Path) -> OccupancyWorld:
     if fields["type"] != "octile":
         raise GridplanInputError(f"{where}: only 'type octile' maps are supported")
     height, width = (_count(fields[key], f"{where}: {key}") for key in ("height", "width"))
+    if not (height and width):
+        raise GridplanInputError(
+            f"{where}: the header says {width} x {height} cells; a map needs one at least"
+        )
     rows = lines[4:]
     while rows and not rows[-1].strip():
         rows.pop()

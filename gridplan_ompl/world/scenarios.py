@@ -56,8 +56,11 @@ def load_scenarios(path: str | Path | None = None) -> dict[str, Scenario]:
         raise GridplanInputError(f"scenario file {path} not found")
     try:
         data = yaml.safe_load(path.read_text())
+    except UnicodeDecodeError:
+        raise GridplanInputError(f"scenario file {path} is not a text file") from None
     except yaml.YAMLError as err:
-        raise GridplanInputError(f"scenario file {path} is not valid YAML: {err}") from None
+        said = " ".join(str(err).split())
+        raise GridplanInputError(f"scenario file {path} is not valid YAML: {said}") from None
     if not isinstance(data, dict) or not data:
         raise GridplanInputError(
             f"scenario file {path} must map scenario names to {{start, goal}} entries"

@@ -1,0 +1,63 @@
+"""What a study compares, where: its configuration and the names and defaults it draws on.
+
+Kept apart from the study's code, and importing neither numpy nor OMPL, so that the
+command line describes its options (``gridplan compare --help``) without loading them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..checks import DEFAULT_SEED
+
+# The planners a study can compare, ours and OMPL's, by the names every output shows
+# (``planners.PLANNER_FACTORIES`` makes each).
+PLANNER_NAMES = (
+    "GridAStar",
+    "ModifiedAStar",
+    "JumpAStar",
+    "JumpPointSearch",
+    "ThetaStar",
+    "RRTConnect",
+    "RRTstar",
+    "PRMstar",
+    "kBITstar",
+)
+DEFAULT_PLANNERS = PLANNER_NAMES
+# The lab's cases, the paper's three; another world's study takes every scenario of its
+# file, if there are at most MAX_DEFAULT_CASES of them.
+DEFAULT_CASES = ("case1", "case2", "case3")
+MAX_DEFAULT_CASES = 20
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """What to compare, where. Outputs go to ``out / name``.
+
+    ``world`` is a world file (None: the shipped lab) and ``scenarios`` its scenario file
+    (None: the one beside the world file; a world other than the lab without one needs
+    ``scenarios`` or ``random_queries``). ``cases`` None means the lab's three cases, or
+    every scenario of another file. ``random_queries`` N draws N queries instead
+    (``queries.random_scenarios``, with ``seed``). ``resolution`` None is the world's own
+    (``default_resolution``: 5 cm on a mesh, a map's cell size), and ``name`` None the
+    world's name. ``seed`` seeds OMPL's random numbers and the random queries.
+    ``simulate`` drives every solved run's trajectory in MuJoCo with the tracking
+    controller and records how far the robot strayed and what it touched.
+    """
+
+    name: str | None = None
+    cases: tuple[str, ...] | None = None
+    planners: tuple[str, ...] = DEFAULT_PLANNERS
+    runs: int = 10
+    time_limit: float = 5.0
+    memory_limit_mb: float = 4096.0
+    resolution: float | None = None
+    out: Path = Path("results")
+    force: bool = False
+    world: Path | None = None
+    scenarios: Path | None = None
+    allow_unknown: bool = False
+    simulate: bool = False
+    random_queries: int | None = None
+    seed: int = DEFAULT_SEED
