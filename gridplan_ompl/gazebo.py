@@ -27,6 +27,7 @@ from .errors import GridplanInputError
 from .resources import default_robot_file
 from .robot import Robot, load_robot
 from .staging import staged_folder
+from .trajectory.samples import write_columns
 from .world import (
     MeshWorld,
     OccupancyWorld,
@@ -245,7 +246,6 @@ def _check_same_drive(table: TrajectoryTable, robot: Robot) -> None:
 
 
 def _write_commands(table: TrajectoryTable, robot: Robot, path: Path) -> None:
-    commands = np.column_stack([table.columns[name] for name in COMMAND_COLUMNS])
     with path.open("w") as out:
         out.write(
             f"# Velocity commands of {table.path.name}: each row holds from its t (s) until "
@@ -255,5 +255,4 @@ def _write_commands(table: TrajectoryTable, robot: Robot, path: Path) -> None:
             f"# wheel_left, wheel_right (rad/s): joint speeds of {' and '.join(robot.wheel_joints)}"
             " (positive drives forward).\n"
         )
-        out.write(",".join(COMMAND_COLUMNS) + "\n")
-        np.savetxt(out, commands, fmt="%.17g", delimiter=",")
+        write_columns(out, COMMAND_COLUMNS, table.columns)

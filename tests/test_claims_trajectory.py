@@ -395,15 +395,25 @@ def test_plot_refuses_a_bad_outline_in_one_line(robot, outline, problem):
 
 def test_csv_and_json_default_to_samples_10_ms_apart(robot, tmp_path):
     trajectory = time_parameterize(CORNERS, robot, mode="exact")
-    expected = trajectory.sample(0.01).t
-    trajectory.to_csv(tmp_path / "t.csv")
-    rows = [line for line in (tmp_path / "t.csv").read_text().splitlines() if line[0] != "#"]
+    samples = trajectory.sample(0.01)
+    trajectory.to_csv(tmp_path / "t.csv", notes={"seed": 7})
+    lines = (tmp_path / "t.csv").read_text().splitlines()
+    assert "# seed,7" in lines
+    rows = [line for line in lines if line[0] != "#"]
     table = np.loadtxt(rows[1:], delimiter=",")
-    np.testing.assert_array_equal(table[:, 0], expected)
+    # Each number to the precision it carries: times to the microsecond, positions to
+    # 0.1 mm, headings to 1e-4 rad; no 17-digit doubles.
+    np.testing.assert_allclose(table[:, 0], samples.t, rtol=0, atol=5e-7)
+    np.testing.assert_allclose(table[:, 1], samples.x, rtol=0, atol=5e-5)
+    np.testing.assert_allclose(table[:, 3], samples.theta, rtol=0, atol=5e-5)
+    first = rows[2].split(",")
+    assert [len(v.partition(".")[2]) for v in first[:4]] == [6, 4, 4, 4]
+    assert max(len(v) for row in rows[1:] for v in row.split(",")) <= 12
     trajectory.to_json(tmp_path / "t.json")
     document = json.loads((tmp_path / "t.json").read_text())
     assert document["dt"] == 0.01
-    assert document["samples"]["t"] == expected.tolist()
+    np.testing.assert_allclose(document["samples"]["t"], samples.t, rtol=0, atol=5e-7)
+    assert all(len(repr(t).partition(".")[2]) <= 6 for t in document["samples"]["t"])
     trajectory.to_json(tmp_path / "t.json", dt=0.2)
     assert json.loads((tmp_path / "t.json").read_text())["dt"] == 0.2
 
@@ -499,12 +509,17 @@ def test_a_blend_that_collides_is_retried_at_half_its_corner_distance(robot):
     assert closest == pytest.approx(tolerance / 2, abs=2e-4)
 
 
-def test_samples_of_a_short_trajectory_are_at_most_dt_apart_with_both_ends(robot):
+def test_samples_are_exactly_dt_apart_with_the_last_at_the_duration(robot):
     trajectory = time_parameterize([[0.0, 0.0], [0.05, 0.0]], robot, mode="exact")
     assert 0 < trajectory.duration < 1.0
-    t = trajectory.sample(0.01).t
-    assert t[0] == 0.0 and t[-1] == trajectory.duration
-    assert len(t) == math.ceil(trajectory.duration / 0.01) + 1
+    for dt in (0.01, 0.003, trajectory.duration / 4, 2.0):
+        t = trajectory.sample(dt).t
+        steps = math.floor(trajectory.duration / dt + 1e-9)
+        # k dt for every k while it is within the duration, then the duration itself.
+        np.testing.assert_array_equal(t[: steps + 1][:-1], np.arange(steps) * dt)
+        assert t[0] == 0.0 and t[-1] == trajectory.duration
+        assert 0 < t[-1] - t[-2] <= dt + 1e-12
+        assert len(t) in (steps + 1, steps + 2)
     with pytest.raises(GridplanInputError) as error:
         trajectory.sample(0.0)
     assert str(error.value) == "dt (the sampling step in s) must be a finite number > 0, got 0.0"

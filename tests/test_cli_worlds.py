@@ -466,3 +466,18 @@ def test_force_never_replaces_the_working_folder_or_its_parents(capsys, folder, 
         )
         assert status == 2 and "holds the current folder" in err
     assert (work / "inside" / "mine.txt").read_text() == "keep"
+
+
+def test_the_same_plan_twice_writes_the_same_files(capsys, folder):
+    """RRTConnect's samples and the path simplification are drawn from --seed."""
+    query = [_at("start", CORRIDOR_START), _at("goal", CORRIDOR_GOAL), "--planner", "RRTConnect"]
+    outs = [folder / f"seeded_{k}" for k in range(2)]
+    for out in outs:
+        status, _, err = _main(
+            capsys, "plan", "--world", folder / "corridor.yaml", *query, "--seed", "3",
+            "--out", out,
+        )  # fmt: skip
+        assert status == 0, err
+    for name in ("path.csv", "trajectory.csv", "plan.png"):
+        assert (outs[0] / name).read_bytes() == (outs[1] / name).read_bytes(), name
+    assert "# seed,3" in (outs[0] / "trajectory.csv").read_text().splitlines()

@@ -180,3 +180,40 @@ def test_a_world_with_a_generic_file_name_is_named_after_its_folder(tmp_path):
     (folder / "map.yaml").rename(folder / "World.yaml")
     assert load_world(folder / "World.yaml").name == "warehouse"
     assert load_world(write_corridor_map(tmp_path)).name == "corridor"
+
+
+RANDOM_COLUMNS = (
+    "solution_length", "simplified_solution_length", "trajectory_duration", "solution_segments"
+)  # fmt: skip
+
+
+def _drawn_results(database: Path) -> list[tuple]:
+    """What the random draws decide, run by run: the planners' paths and trajectories."""
+    with sqlite3.connect(database) as db:
+        return db.execute(
+            f"SELECT experiments.scenario, plannerConfigs.name, {', '.join(RANDOM_COLUMNS)} "
+            "FROM runs JOIN experiments ON runs.experimentid = experiments.id "
+            "JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id ORDER BY runs.id"
+        ).fetchall()
+
+
+def test_the_same_study_twice_draws_the_same_queries_paths_and_pictures(corridor, tmp_path):
+    """A sampling planner, the path simplification and the random queries, all seeded."""
+    studies = [
+        run_study(
+            StudyConfig(
+                world=corridor, name=name, random_queries=2, seed=11,
+                planners=("JumpAStar", "RRTConnect"), runs=2, time_limit=2.0, out=tmp_path,
+            ),
+            show_progress=False,
+        )
+        for name in ("first", "second")
+    ]  # fmt: skip
+    first, second = (_drawn_results(study.database) for study in studies)
+    assert len(first) == 2 * 2 * 2 and all(row[2] is not None for row in first)
+    assert first == second
+    # RRTConnect's two runs draw differently from each other, but alike in both studies.
+    rrt = [row for row in first if row[1].endswith("RRTConnect")]
+    assert len({row[2:] for row in rrt}) > 1
+    for name in ("scenarios.yaml", "paths_random1.png", "paths_random2.png"):
+        assert (studies[0].folder / name).read_bytes() == (studies[1].folder / name).read_bytes()

@@ -192,7 +192,8 @@ def test_exported_case2_world_parses_and_spawns_the_robot_at_the_start(
 
     robot = models["turtlebot2"]
     start = case2_trajectory.at(0.0)
-    assert robot["pose"] == pytest.approx([start.x, start.y, 0, 0, 0, start.theta])
+    # The pose as trajectory.csv wrote it: to 0.1 mm and 1e-4 rad.
+    assert robot["pose"] == pytest.approx([start.x, start.y, 0, 0, 0, start.theta], abs=5e-5)
     assert {link["name"] for link in robot["links"]} >= {"wheel_left_link", "wheel_right_link"}
     [drive] = ET.parse(export.world).getroot().iter("plugin")
     assert float(drive.findtext("wheel_separation")) == turtlebot.wheel_separation
@@ -210,14 +211,17 @@ def test_replayed_commands_drive_the_robot_along_the_trajectory(
     t = commands["t"]
     assert t[0] == 0 and t[-1] == pytest.approx(case2_trajectory.duration)
     np.testing.assert_allclose(values[-1, 1:], 0, atol=1e-9)  # at rest at the goal
-    # The wheel and body commands are one motion (differential-drive kinematics).
+    # The wheel and body commands are one motion (differential-drive kinematics), each
+    # written to its own precision: wheel speeds to 1e-3 rad/s, v and omega to 1e-4.
     r, b = turtlebot.wheel_radius, turtlebot.wheel_separation
     np.testing.assert_allclose(
-        r * (commands["wheel_left"] + commands["wheel_right"]) / 2, commands["v"], atol=1e-9
-    )
+        r * (commands["wheel_left"] + commands["wheel_right"]) / 2, commands["v"],
+        atol=r * 5e-4 + 5e-5 + 1e-12,
+    )  # fmt: skip
     np.testing.assert_allclose(
-        r * (commands["wheel_right"] - commands["wheel_left"]) / b, commands["omega"], atol=1e-9
-    )
+        r * (commands["wheel_right"] - commands["wheel_left"]) / b, commands["omega"],
+        atol=2 * r * 5e-4 / b + 5e-5 + 1e-12,
+    )  # fmt: skip
     # Holding each command until the next row, a unicycle from the spawn pose follows the
     # trajectory and ends at its goal.
     dt, v, omega = np.diff(t), commands["v"][:-1], commands["omega"][:-1]
@@ -226,8 +230,8 @@ def test_replayed_commands_drive_the_robot_along_the_trajectory(
     heading = theta[:-1] + omega * dt / 2  # mean heading over each step
     x = start.x + np.concatenate([[0.0], np.cumsum(v * dt * np.cos(heading))])
     y = start.y + np.concatenate([[0.0], np.cumsum(v * dt * np.sin(heading))])
-    planned = case2_trajectory.sample(0.01)  # the times Trajectory.to_csv wrote
-    np.testing.assert_array_equal(planned.t, t)
+    planned = case2_trajectory.sample(0.01)  # the times Trajectory.to_csv wrote, to 1 us
+    np.testing.assert_allclose(planned.t, t, rtol=0, atol=5e-7)
     assert np.hypot(x - planned.x, y - planned.y).max() < 0.02
     assert np.hypot(x[-1] - planned.x[-1], y[-1] - planned.y[-1]) < 0.02
 
@@ -335,7 +339,8 @@ def test_an_occupancy_map_exports_as_walls_that_libsdformat_loads(
         atol=1e-6,
     )
     start = trajectory.at(0.0)
-    assert models["turtlebot2"]["pose"] == pytest.approx([start.x, start.y, 0, 0, 0, start.theta])
+    expected = [start.x, start.y, 0, 0, 0, start.theta]
+    assert models["turtlebot2"]["pose"] == pytest.approx(expected, abs=5e-5)
 
 
 def test_a_mesh_world_in_another_format_exports_as_stl(sdformat, corridor_export, tmp_path):

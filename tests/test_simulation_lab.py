@@ -165,7 +165,8 @@ def test_cli_simulates_a_case_and_writes_consistent_files(tmp_path, capsys):
     start, goal = load_scenarios()["case3"]
     assert report["start"] == list(start) and report["goal"] == list(goal)
     final_error = np.hypot(x[-1] - goal[0], y[-1] - goal[1])
-    assert final_error == pytest.approx(report["final_error"]["position"], abs=1e-9)
+    # From positions written to 0.1 mm.
+    assert final_error == pytest.approx(report["final_error"]["position"], abs=1e-4)
     assert report["deviation"]["max"] < report["planned_clearance"]
     assert report["controller"]["citation"].startswith("Y. Kanayama")
     image = matplotlib.image.imread(out / "simulate.png")

@@ -25,6 +25,7 @@ from gridplan_ompl.trajectory import (
     TrajectoryState,
     time_parameterize,
 )
+from gridplan_ompl.trajectory.samples import DECIMALS
 
 CORNERS = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [4.0, 2.5], [3.0, 4.0], [0.5, 3.0]])
 # Dense enough that consecutive samples are < 1 mm apart at full speed.
@@ -450,18 +451,24 @@ def test_at_matches_sample(smooth):
     assert isinstance(smooth, Trajectory)
 
 
+def _written(field: str) -> float:
+    """How far a written number may lie from the sample: half its last decimal."""
+    return 0.5 * 10.0 ** -DECIMALS[field] + 1e-12
+
+
 def test_csv_round_trip(smooth, tmp_path):
     target = tmp_path / "trajectory.csv"
     smooth.to_csv(target, dt=0.05)
     lines = target.read_text().splitlines()
     meta = dict(line[2:].split(",") for line in lines if line.startswith("# "))
-    assert float(meta["duration"]) == smooth.duration
+    assert float(meta["duration"]) == pytest.approx(smooth.duration, abs=_written("t"))
     assert float(meta["max_wheel_speed"]) == 20.0
     rows = list(csv.DictReader(line for line in lines if not line.startswith("#")))
     samples = smooth.sample(0.05)
     for field in dataclasses.fields(TrajectorySamples):
         column = np.array([float(row[field.name]) for row in rows])
-        np.testing.assert_array_equal(column, getattr(samples, field.name))
+        expected = getattr(samples, field.name)
+        np.testing.assert_allclose(column, expected, rtol=0, atol=_written(field.name))
 
 
 def test_json_round_trip(smooth, tmp_path, robot):
@@ -472,7 +479,9 @@ def test_json_round_trip(smooth, tmp_path, robot):
     assert document["limits"]["max_wheel_acceleration"] == robot.max_wheel_acceleration
     samples = smooth.sample(0.05)
     for field in dataclasses.fields(TrajectorySamples):
-        np.testing.assert_array_equal(document["samples"][field.name], getattr(samples, field.name))
+        expected = getattr(samples, field.name)
+        written = document["samples"][field.name]
+        np.testing.assert_allclose(written, expected, rtol=0, atol=_written(field.name))
 
 
 def test_plot_saves_a_png(smooth, tmp_path):

@@ -44,10 +44,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "plan",
         help="plan one query on any world and write its path, trajectory and picture",
         description="Plan from --start to --goal (or the scenario --case) on the world and "
-        "write OUT/path.csv (the planner's path, header x,y), OUT/trajectory.csv (the "
-        "smooth TOPP-RA trajectory along the simplified path) and OUT/plan.png (floor "
-        "plan, robot footprint at start and goal, path, expanded cells). Nothing is "
-        "written unless the planner finds a path.",
+        "write OUT/path.csv (the planner's path, header x,y, to 0.1 mm), OUT/trajectory.csv "
+        "(the smooth TOPP-RA trajectory along the simplified path, a sample every 10 ms, the "
+        "seed in its header) and OUT/plan.png (floor plan, robot footprint at start and "
+        "goal, path, expanded cells). Nothing is written unless the planner finds a path.",
     )
     plan.set_defaults(run=run)
     add_query_options(plan)
@@ -85,7 +85,6 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import numpy as np
     from ompl import util as ou
 
     from ..planners import GridPlanner
@@ -95,6 +94,7 @@ def run(args: argparse.Namespace) -> int:
     from ..staging import staged_folder
     from ..trajectory import time_parameterize
     from ..trajectory.inputs import path_points
+    from ..trajectory.samples import write_columns
     from ..world import default_resolution
 
     ou.setLogLevel(ou.LOG_ERROR)
@@ -127,10 +127,9 @@ def run(args: argparse.Namespace) -> int:
     trajectory = time_parameterize(simplified, robot, mode="smooth", si=solver.si)
     print(f"trajectory  {trajectory.duration:.2f} s (smooth TOPP-RA along the simplified path)")
     with staged_folder(args.out, args.force, OUT_FIX) as staging:
-        np.savetxt(
-            staging / "path.csv", result.path, fmt="%.17g", delimiter=",", header="x,y", comments=""
-        )
-        trajectory.to_csv(staging / "trajectory.csv")
+        with (staging / "path.csv").open("w") as out:
+            write_columns(out, ("x", "y"), {"x": result.path[:, 0], "y": result.path[:, 1]})
+        trajectory.to_csv(staging / "trajectory.csv", notes={"seed": args.seed})
         figure = plan_figure(
             world, robot, solver.planner, result, path_points(simplified), start, goal
         )

@@ -13,6 +13,7 @@ from matplotlib.patches import Circle
 
 from ..robot import Robot
 from ..trajectory import Trajectory
+from ..trajectory.samples import rounded, write_columns
 from ..world import World, draw_floor_plan
 from . import physics
 from .simulate import SimulationResult, controller_description
@@ -45,10 +46,10 @@ def write_outputs(
 
 def write_executed_csv(path: Path, result: SimulationResult) -> None:
     executed = result.executed
-    table = np.column_stack([getattr(executed, name) for name in EXECUTED_COLUMNS])
     with path.open("w") as out:
-        out.write(",".join(EXECUTED_COLUMNS) + "\n")
-        np.savetxt(out, table, fmt="%.17g", delimiter=",")
+        write_columns(
+            out, EXECUTED_COLUMNS, {name: getattr(executed, name) for name in EXECUTED_COLUMNS}
+        )
 
 
 def report(
@@ -61,16 +62,12 @@ def report(
         **context,
         "controller": controller_description(result.controller),
         "planned": {
-            "duration": trajectory.duration,
-            "end_pose": {"x": end.x, "y": end.y, "theta": end.theta},
+            "duration": float(rounded("t", np.array(trajectory.duration))),
+            "end_pose": _pose(end.x, end.y, end.theta),
         },
         "deviation": {"max": deviation.max, "rms": deviation.rms},
         "final_error": {"position": deviation.final_position, "heading": deviation.final_heading},
-        "final_pose": {
-            "x": float(executed.x[-1]),
-            "y": float(executed.y[-1]),
-            "theta": float(executed.theta[-1]),
-        },
+        "final_pose": _pose(executed.x[-1], executed.y[-1], executed.theta[-1]),
         "contact_count": len(result.contacts),
         "contacts": [asdict(contact) for contact in result.contacts],
         "simulated_time": executed.simulated_time,
@@ -86,6 +83,14 @@ def report(
             "tyre_floor_friction": physics.TYRE_FLOOR_FRICTION,
         },
         "units": "m, rad, s",
+    }
+
+
+def _pose(x: float, y: float, theta: float) -> dict[str, float]:
+    """A pose to the decimals executed.csv and trajectory.csv write it with."""
+    return {
+        name: float(rounded(name, np.array(value)))
+        for name, value in (("x", x), ("y", y), ("theta", theta))
     }
 
 

@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import json
-import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 from numbers import Real
 from pathlib import Path
@@ -20,7 +19,15 @@ from .geometry import FloatArray
 from .motions import Motion
 from .plot import PLOT_STEP, plot_trajectory
 from .profile import Profile
-from .samples import FIELDS, TrajectorySamples, TrajectoryState
+from .samples import (
+    DECIMALS,
+    FIELDS,
+    TrajectorySamples,
+    TrajectoryState,
+    rounded,
+    sample_times,
+    write_columns,
+)
 from .wheels import WheelPath
 
 CHECK_STEP = 1e-3
@@ -59,10 +66,10 @@ class Trajectory:
         return {name: float(getattr(self.robot, name)) for name in LIMIT_FIELDS}
 
     def sample(self, dt: float) -> TrajectorySamples:
-        """Samples at most ``dt`` seconds apart from 0 to ``duration``, both included."""
+        """Samples at 0, dt, 2 dt, ... (each time k dt) and at ``duration``: every step
+        exactly ``dt`` seconds but the last, which may be shorter."""
         dt = positive_number(dt, "dt (the sampling step in s)")
-        count = math.ceil(self.duration / dt) + 1 if self.duration > 0 else 1
-        return self._evaluate(np.linspace(0.0, self.duration, count))
+        return self._evaluate(sample_times(self.duration, dt))
 
     def at(self, t: float) -> TrajectoryState:
         """The state at time ``t`` in [0, duration]."""
@@ -86,20 +93,25 @@ class Trajectory:
             "yaw_rate": float(np.abs(s.omega).max() / robot.max_angular_speed),
         }
 
-    def to_csv(self, path: str | Path, dt: float = 0.01) -> None:
-        """Write samples ``dt`` apart as CSV, after ``#`` comment lines with the duration
-        and the limits."""
-        samples = self.sample(dt)
-        table = np.column_stack([getattr(samples, name) for name in FIELDS])
+    def to_csv(
+        self, path: str | Path, dt: float = 0.01, notes: Mapping[str, int] | None = None
+    ) -> None:
+        """Write the samples of ``sample(dt)`` as CSV, each quantity to the decimals it
+        carries (``samples.DECIMALS``), after ``# name,value`` comment lines: the
+        duration, the limits, and ``notes`` (such as the seed the path was made with)."""
+        samples = asdict(self.sample(dt))
         with Path(path).open("w") as out:
-            out.write(f"# duration,{self.duration!r}\n")
+            out.write(f"# duration,{self.duration:.{DECIMALS['t']}f}\n")
             out.writelines(f"# {name},{value!r}\n" for name, value in self.limits.items())
-            out.write(",".join(FIELDS) + "\n")
-            np.savetxt(out, table, fmt="%.17g", delimiter=",")
+            out.writelines(f"# {name},{value}\n" for name, value in (notes or {}).items())
+            write_columns(out, FIELDS, samples)
 
     def to_json(self, path: str | Path, dt: float = 0.01) -> None:
-        """Write ``{"duration", "dt", "limits", "samples": {field: [values]}}`` as JSON."""
-        samples = {name: values.tolist() for name, values in asdict(self.sample(dt)).items()}
+        """Write ``{"duration", "dt", "limits", "samples": {field: [values]}}`` as JSON,
+        the samples to the decimals they carry (``samples.DECIMALS``)."""
+        samples = {
+            name: rounded(name, values).tolist() for name, values in asdict(self.sample(dt)).items()
+        }
         document = {"duration": self.duration, "dt": dt, "limits": self.limits, "samples": samples}
         Path(path).write_text(json.dumps(document, indent=1))
 
