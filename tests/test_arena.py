@@ -34,6 +34,15 @@ CHROMIUM_FLAGS = (
 )  # fmt: skip
 
 
+@pytest.fixture(scope="module")
+def small_database(tmp_path_factory) -> Path:
+    config = StudyConfig(
+        name="arena", cases=("case1", "case3"), planners=("JumpAStar", "RRTConnect"),
+        runs=1, time_limit=1.0, out=tmp_path_factory.mktemp("arena"),
+    )  # fmt: skip
+    return run_study(config, show_progress=False).database
+
+
 def _free_port() -> int:
     with socket.socket() as probe:
         probe.bind(("127.0.0.1", 0))
@@ -98,12 +107,8 @@ def _dump_dom(url: str) -> str:
     find_spec("plannerarena") is None,
     reason="needs plannerarena (pip install '.[test]' installs it)",
 )
-def test_planner_arena_shows_our_planners_and_cases_in_a_browser(tmp_path):
-    config = StudyConfig(
-        name="arena", cases=("case1", "case3"), planners=("JumpAStar", "RRTConnect"),
-        runs=1, time_limit=1.0, out=tmp_path,
-    )  # fmt: skip
-    database = run_study(config, show_progress=False).database
+def test_planner_arena_shows_our_planners_and_cases_in_a_browser(small_database, tmp_path):
+    database = small_database
     with sqlite3.connect(database) as db:
         experiments = [name for (name,) in db.execute("SELECT name FROM experiments")]
         planners = [name for (name,) in db.execute("SELECT name FROM plannerConfigs")]
@@ -167,15 +172,6 @@ def test_arena_refuses_a_missing_or_foreign_database_and_a_busy_port(tmp_path, c
         port = busy.getsockname()[1]
         taken = _refused(capsys, str(benchmark_db), "--port", str(port))
     assert f"port {port} on 127.0.0.1 is in use" in taken
-
-
-@pytest.fixture(scope="module")
-def small_database(tmp_path_factory) -> Path:
-    config = StudyConfig(
-        name="small", cases=("case3",), planners=("JumpAStar",), runs=1, time_limit=1.0,
-        out=tmp_path_factory.mktemp("arena"),
-    )  # fmt: skip
-    return run_study(config, show_progress=False).database
 
 
 def _start_arena(database: Path, port: int) -> subprocess.Popen:

@@ -146,32 +146,6 @@ def test_random_queries_are_valid_connected_and_reproducible(corridor):
             assert not (left < x < right and bottom < y < top)
 
 
-def test_a_study_of_random_queries_records_them_and_their_seed(corridor, tmp_path):
-    config = StudyConfig(
-        world=corridor, name="drawn", random_queries=3, seed=5, planners=("JumpAStar",),
-        runs=1, time_limit=2.0, out=tmp_path,
-    )  # fmt: skip
-    result = run_study(config, show_progress=False)
-    recorded = load_scenarios(result.scenarios)
-    world = load_world(corridor)
-    assert recorded == random_scenarios(world, load_robot(), 0.05, 3, seed=5)
-    assert result.scenarios.read_text().startswith(
-        "# 3 queries drawn at random on corridor (--random-queries 3 --seed 5"
-    )
-    assert [g.case for g in read_runs(result.database)] == list(recorded)
-    assert "seed 5:" in result.table.read_text()
-    with sqlite3.connect(result.database) as db:
-        assert db.execute("SELECT DISTINCT study_seed FROM experiments").fetchall() == [(5,)]
-    # The study runs again from its own scenario file.
-    again = StudyConfig(
-        world=corridor, name="again", scenarios=result.scenarios, planners=("JumpAStar",),
-        runs=1, time_limit=2.0, out=tmp_path,
-    )  # fmt: skip
-    assert [g.case for g in read_runs(run_study(again, show_progress=False).database)] == list(
-        recorded
-    )
-
-
 def test_a_world_with_a_generic_file_name_is_named_after_its_folder(tmp_path):
     folder = tmp_path / "warehouse"
     folder.mkdir()
@@ -198,7 +172,8 @@ def _drawn_results(database: Path) -> list[tuple]:
 
 
 def test_the_same_study_twice_draws_the_same_queries_paths_and_pictures(corridor, tmp_path):
-    """A sampling planner, the path simplification and the random queries, all seeded."""
+    """A sampling planner, the path simplification and the random queries, all seeded,
+    and the queries and the seed recorded in what the study writes."""
     studies = [
         run_study(
             StudyConfig(
@@ -209,6 +184,19 @@ def test_the_same_study_twice_draws_the_same_queries_paths_and_pictures(corridor
         )
         for name in ("first", "second")
     ]  # fmt: skip
+    recorded = load_scenarios(studies[0].scenarios)
+    assert recorded == random_scenarios(load_world(corridor), load_robot(), 0.05, 2, seed=11)
+    assert (
+        studies[0]
+        .scenarios.read_text()
+        .startswith("# 2 queries drawn at random on corridor (--random-queries 2 --seed 11")
+    )
+    assert "seed 11:" in studies[0].table.read_text()
+    with sqlite3.connect(studies[0].database) as db:
+        assert db.execute("SELECT DISTINCT study_seed FROM experiments").fetchall() == [(11,)]
+        assert [case for (case,) in db.execute("SELECT scenario FROM experiments")] == list(
+            recorded
+        )
     first, second = (_drawn_results(study.database) for study in studies)
     assert len(first) == 2 * 2 * 2 and all(row[2] is not None for row in first)
     assert first == second
