@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from gridplan_ompl import GridplanInputError, load_robot, load_scenarios, load_world
-from gridplan_ompl.benchmark import DEFAULT_PLANNERS, StudyConfig, run_study
+from gridplan_ompl.benchmark import DEFAULT_PLANNERS, StudyConfig, figures, run_study
 from gridplan_ompl.benchmark.results import read_runs
 from gridplan_ompl.cli import main
 from gridplan_ompl.queries import QuerySolver, random_scenarios
@@ -35,13 +35,18 @@ def corridor(tmp_path_factory):
     return world
 
 
-def test_a_study_on_a_ros_map_takes_its_scenarios_and_its_cell_size(corridor, tmp_path):
+@pytest.fixture(scope="module")
+def corridor_study(corridor, tmp_path_factory):
     config = StudyConfig(
         world=corridor, planners=("ModifiedAStar", "ThetaStar"), runs=1, time_limit=2.0,
-        out=tmp_path,
+        out=tmp_path_factory.mktemp("studies"),
     )  # fmt: skip
-    result = run_study(config, show_progress=False)
-    assert result.folder == tmp_path / "corridor"
+    return config, run_study(config, show_progress=False)
+
+
+def test_a_study_on_a_ros_map_takes_its_scenarios_and_its_cell_size(corridor_study):
+    config, result = corridor_study
+    assert result.folder == config.out / "corridor"
     groups = read_runs(result.database)
     # Every scenario of the file beside the map, on the map's own 5 cm cells; the paper's
     # grid belongs to the paper's lab only.
@@ -54,9 +59,12 @@ def test_a_study_on_a_ros_map_takes_its_scenarios_and_its_cell_size(corridor, tm
     # Not the paper's cases: Table I's measures without the paper's numbers or names.
     assert "## Table I's measures on the study's grid (0.05 m)" in table
     assert "paper's grid" not in table and "Differences from the paper" not in table
-    assert "| ThetaStar | " in table and "not in the paper" not in table
+    assert re.search(r"^\| back \| ThetaStar \| \d+ \| \d+ \| \d+ \|$", table, re.M)
+    assert "not in the paper" not in table
     assert " / " not in table and "n/a" not in table
-    assert load_scenarios(result.scenarios) == load_scenarios(corridor.parent / "scenarios.yaml")
+    assert load_scenarios(result.scenarios) == load_scenarios(
+        config.world.parent / "scenarios.yaml"
+    )
     names = sorted(p.name for p in result.figures)
     assert names == ["boxplots.png", "expanded_back.png", "expanded_through.png",
                      "paths_back.png", "paths_through.png"]  # fmt: skip
@@ -205,3 +213,14 @@ def test_the_same_study_twice_draws_the_same_queries_paths_and_pictures(corridor
     assert len({row[2:] for row in rrt}) > 1
     for name in ("scenarios.yaml", "paths_random1.png", "paths_random2.png"):
         assert (studies[0].folder / name).read_bytes() == (studies[1].folder / name).read_bytes()
+
+
+def test_box_plots_of_more_cases_than_fit_side_by_side_wrap_to_new_bands(
+    corridor_study, monkeypatch
+):
+    monkeypatch.setattr(figures, "BOXPLOT_CASES", 1)
+    figure = figures.boxplot_figure(corridor_study[1].database)
+    titles = [ax.get_title().split(":")[0] for ax in figure.axes]
+    cases = list(dict.fromkeys(g.case for g in read_runs(corridor_study[1].database)))
+    assert titles == [cases[0]] * 3 + [cases[1]] * 3  # one case a band, three metrics each
+    assert len({round(ax.get_position().x0, 3) for ax in figure.axes}) == 1

@@ -38,6 +38,8 @@ COLOURS = {
 # more planners wrap to a new row.
 PANELS_PER_ROW = 3
 ROW_WIDTH = 20.0
+# Cases side by side in the box plots; more wrap to a new band.
+BOXPLOT_CASES = 5
 # Spacing of the robot footprints drawn along a path, in metres of path.
 FOOTPRINT_SPACING = 0.6
 
@@ -179,10 +181,17 @@ def boxplot_figure(database: Path) -> Figure:
         ("simplified_length", "simplified length (m)"),
         ("trajectory_duration", "trajectory duration (s)"),
     ]
-    figure = Figure(figsize=(4.6 * len(cases), 3.2 * len(metrics)), layout="constrained")
-    for row, (key, label) in enumerate(metrics):
-        for column, case in enumerate(cases):
-            ax = figure.add_subplot(len(metrics), len(cases), row * len(cases) + column + 1)
+    # Cases side by side, BOXPLOT_CASES at most: more start a new band of the three rows.
+    columns = min(len(cases), BOXPLOT_CASES)
+    bands = -(-len(cases) // columns)
+    rows = bands * len(metrics)
+    figure = Figure(figsize=(4.6 * columns, 3.2 * rows), layout="constrained")
+    for k, case in enumerate(cases):
+        band, column = divmod(k, columns)
+        for row, (key, label) in enumerate(metrics):
+            ax = figure.add_subplot(
+                rows, columns, (band * len(metrics) + row) * columns + column + 1
+            )
             in_case = [g for g in groups if g.case == case]
             data = [g.values[key][g.solved() & np.isfinite(g.values[key])] for g in in_case]
             if any(len(d) for d in data):

@@ -58,7 +58,7 @@ def write_table(database: Path, path: Path) -> Path:
             "is the moves in the path (a jump is one move) and *cost* the grid cost in the "
             "paper's units (10 orthogonal, 14 diagonal).",
             "",
-            *_table_one(main),
+            *(_table_one(main) if paper else _measures_rows(main)),
         ]
     if paper_grid:
         lines += [
@@ -113,11 +113,22 @@ def _header(
     return lines
 
 
+def _measures(runs: PlannerRuns | None) -> tuple[float, float, float]:
+    """Table I's three medians of one planner in one case (NaN where it did not run)."""
+    if runs is None:
+        return (float("nan"),) * 3
+    return (
+        float(np.median(runs.values["expanded"])),
+        runs.median_of_solved("path_steps"),
+        runs.median_of_solved("grid_cost"),
+    )
+
+
 def _table_one(groups: list[PlannerRuns]) -> list[str]:
-    """Table I's rows, each cell ours and, in the paper's cases, the paper's after a /."""
+    """Table I as the paper lays it out, a row per planner and three columns per case,
+    each cell ours and the paper's after a /."""
     by_key = {(g.case, g.planner): g for g in groups}
     cases = _cases(groups)
-    paper_cases = {g.case for g in groups if g.paper_case}
     lines = [
         "| Search type | "
         + " | ".join(f"{c}: # of nodes | {c}: path to goal | {c}: cost" for c in cases)
@@ -129,35 +140,34 @@ def _table_one(groups: list[PlannerRuns]) -> list[str]:
             continue
         cells = []
         for case in cases:
-            runs = by_key.get((case, planner))
-            ours = (
-                (float("nan"),) * 3
-                if runs is None
-                else (
-                    float(np.median(runs.values["expanded"])),
-                    runs.median_of_solved("path_steps"),
-                    runs.median_of_solved("grid_cost"),
-                )
-            )
-            if case not in paper_cases:
-                cells += [number(value) for value in ours]
-                continue
             paper = PAPER_TABLE_ONE.get(planner, {}).get(case, NOT_IN_PAPER)
             cells += [
                 f"{number(value)} / {'n/a' if published is None else published}"
-                for value, published in zip(ours, paper, strict=True)
+                for value, published in zip(
+                    _measures(by_key.get((case, planner))), paper, strict=True
+                )
             ]
-        lines.append(f"| {_label(planner, bool(paper_cases))} | " + " | ".join(cells) + " |")
+        label = (
+            f"{PAPER_NAMES[planner]} ({planner})"
+            if planner in PAPER_NAMES
+            else f"{planner} (not in the paper)"
+        )
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
     return lines
 
 
-def _label(planner: str, paper: bool) -> str:
-    """A planner's row label: beside the paper's numbers, the paper's name for it too."""
-    if not paper:
-        return planner
-    if planner in PAPER_NAMES:
-        return f"{PAPER_NAMES[planner]} ({planner})"
-    return f"{planner} (not in the paper)"
+def _measures_rows(groups: list[PlannerRuns]) -> list[str]:
+    """Table I's measures of cases that are not the paper's: a row per case and grid
+    planner (any number of cases stays readable)."""
+    lines = [
+        "| case | planner | # of nodes | path to goal | cost |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for runs in groups:
+        if runs.planner in GRID_PLANNERS:
+            cells = " | ".join(number(value) for value in _measures(runs))
+            lines.append(f"| {runs.case} | {runs.planner} | {cells} |")
+    return lines
 
 
 def _cost_check(main: list[PlannerRuns]) -> list[str]:
