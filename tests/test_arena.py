@@ -198,7 +198,7 @@ def test_one_ctrl_c_stops_arena_while_it_starts(small_database):
     # It prints this line just before the server starts.
     assert server.stdout.readline().startswith("Planner Arena on http://127.0.0.1:")
     status, err = _after_one_ctrl_c(server)
-    assert status in (0, 130) and "Traceback" not in err, err
+    assert status == 0 and err == "", err
 
 
 async def _open_session(port: int, opened: threading.Event) -> None:
@@ -224,4 +224,4 @@ def test_one_ctrl_c_stops_arena_with_a_session_open(small_database):
             session.result(timeout=30)  # the server closed it
     finally:
         _end_group(server)
-    assert status == 0 and "Traceback" not in err, err
+    assert status == 0 and err == "", err

@@ -10,10 +10,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
+import signal
 import socket
 import sqlite3
 import warnings
 from pathlib import Path
+from types import FrameType
 
 from ..errors import GridplanInputError
 
@@ -50,6 +52,27 @@ def run(args: argparse.Namespace) -> int:
     database = _benchmark_database(args.database)
     _check_port_free(args.port)
     os.environ["DATABASE"] = str(database.resolve())
+    # Ctrl-C is how it ends, at any moment. Once serving, uvicorn shuts the server down
+    # and raises it again; while it starts, it turns the KeyboardInterrupt into a startup
+    # failure, sys.exit(3), and the coroutine it had not started yet warns as it goes.
+    interrupts = _Interrupts()
+    previous = signal.signal(signal.SIGINT, interrupts.raise_it)
+    try:
+        with contextlib.suppress(KeyboardInterrupt):
+            _serve(database, args.port)
+    except SystemExit as failure:
+        if not interrupts.seen:
+            raise GridplanInputError(
+                f"Planner Arena did not start on port {args.port} (its server exited with "
+                f"status {failure.code})"
+            ) from None
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    return 0
+
+
+def _serve(database: Path, port: int) -> None:
+    """Planner Arena on ``port`` until Ctrl-C."""
     try:
         from plannerarena.app import app
         from shiny import run_app
@@ -61,19 +84,23 @@ def run(args: argparse.Namespace) -> int:
     # Planner Arena 1.0 uses Shiny calls that Shiny now deprecates, and says so on every
     # visit: not the user's concern. (After the import: Shiny's own filter says "always".)
     warnings.filterwarnings("ignore", message=r".* is deprecated", module=r"plannerarena\.")
-    url = f"http://{HOST}:{args.port}"
-    print(f"Planner Arena on {url} with {database}; Ctrl-C stops it", flush=True)
-    # Ctrl-C is how it ends: uvicorn shuts the server down, then raises it again.
-    with contextlib.suppress(KeyboardInterrupt):
-        # shiny declares run_app None where it cannot serve (Pyodide); here it can.
-        run_app(  # type: ignore[misc]
-            app,
-            host=HOST,
-            port=args.port,
-            log_level="warning",
-            timeout_graceful_shutdown=SHUTDOWN_GRACE,
-        )
-    return 0
+    warnings.filterwarnings("ignore", message=r"coroutine 'Server\.serve' was never awaited")
+    print(f"Planner Arena on http://{HOST}:{port} with {database}; Ctrl-C stops it", flush=True)
+    # shiny declares run_app None where it cannot serve (Pyodide); here it can.
+    run_app(  # type: ignore[misc]
+        app, host=HOST, port=port, log_level="warning", timeout_graceful_shutdown=SHUTDOWN_GRACE
+    )
+
+
+class _Interrupts:
+    """A SIGINT handler that raises KeyboardInterrupt, as Python's own does, and notes it."""
+
+    def __init__(self) -> None:
+        self.seen = False
+
+    def raise_it(self, signum: int, frame: FrameType | None) -> None:
+        self.seen = True
+        raise KeyboardInterrupt
 
 
 def _benchmark_database(path: Path) -> Path:
