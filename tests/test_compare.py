@@ -16,7 +16,13 @@ import pytest
 from ompl import tools as ot
 
 from gridplan_ompl import GridplanInputError, make_setup
-from gridplan_ompl.benchmark import PLANNER_FACTORIES, StudyConfig, run_study
+from gridplan_ompl.benchmark import (
+    DEFAULT_PLANNERS,
+    PLANNER_FACTORIES,
+    PLANNER_NAMES,
+    StudyConfig,
+    run_study,
+)
 from gridplan_ompl.benchmark import study as study_module
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -328,6 +334,11 @@ def test_bad_study_options_are_refused_before_anything_runs(tmp_path, change, me
     with pytest.raises(GridplanInputError, match=message):
         run_study(config, show_progress=False)
     assert not (tmp_path / "out").exists()
+
+
+def test_the_names_the_command_line_offers_are_the_planners_a_study_makes():
+    # config.PLANNER_NAMES serves --help without loading the planners.
+    assert tuple(PLANNER_FACTORIES) == PLANNER_NAMES == DEFAULT_PLANNERS
 
 
 def test_every_planner_is_named_as_it_is_typed():
