@@ -21,15 +21,19 @@ from gridplan_ompl.cli import build_parser, main
 from gridplan_ompl.cli.options import FIGURE_DPI, save_figure
 from gridplan_ompl.cli.show import show_figure
 from gridplan_ompl.queries import QuerySolver
-from gridplan_ompl.world import load_world, occupancy_mesh
+from gridplan_ompl.world import Scenario, load_world, occupancy_mesh
 
 from .maps import (
+    CORRIDOR_ORIGIN,
+    CORRIDOR_SIZE,
     POCKET,
     blocked_squares,
+    corridor_pixels,
     path_clearance,
     pixel_centre,
     write_corridor_map,
     write_map_yaml,
+    write_pgm,
 )
 
 DATA = Path(__file__).parent / "data"
@@ -148,7 +152,7 @@ def test_plan_across_the_depot_keeps_the_robot_off_occupied_and_unknown_cells(ru
 
 def test_show_writes_the_same_picture_as_drawn_in_process(runs, folder, tmp_path):
     out = _succeeded(runs["show depot"])
-    assert "scenarios  0" in out
+    assert "scenarios  none (no scenario file)" in out
     save_figure(show_figure(load_world(DEPOT), load_robot(), []), tmp_path / "here.png", FIGURE_DPI)
     with Image.open(folder / "depot.png") as shown, Image.open(tmp_path / "here.png") as here:
         np.testing.assert_array_equal(np.asarray(shown), np.asarray(here))
@@ -157,7 +161,7 @@ def test_show_writes_the_same_picture_as_drawn_in_process(runs, folder, tmp_path
 @pytest.mark.parametrize(("name", "count"), [("arena", 160), ("den312d", 320)])
 def test_movingai_matches_every_optimal_length_with_modified_astar(runs, name, count):
     out = _succeeded(runs[f"movingai {name}"])
-    assert f"{count} of {count} lengths match the optimal length" in out
+    assert f"{count} of {count} lengths match the published optimal length" in out
     assert "ms per query" in out
 
 
@@ -217,6 +221,119 @@ def test_plan_that_finds_no_path_writes_nothing(capsys, folder):
     )  # fmt: skip
     assert status == 1 and "no path found: nothing written" in stdout
     assert not out.exists() and not list(folder.glob(".gridplan-partial-*"))
+    # Said in words: the robot does not fit in the walled-in room, so the goal is invalid.
+    assert "status      Invalid goal" in stdout
+
+
+def test_an_unreachable_goal_is_said_so_with_the_end_that_is_shut_in(capsys, tmp_path):
+    # The corridor with a closed room of 16 x 18 free pixels in its right half.
+    pixels = corridor_pixels()
+    pixels[20:42, 50:70] = 0
+    pixels[22:40, 52:68] = 254
+    write_pgm(tmp_path / "room.pgm", pixels)
+    world = write_map_yaml(tmp_path / "room.yaml", "room.pgm")
+    inside = pixel_centre(59.5, 30.5)
+    out = tmp_path / "plan"
+    for planner, start, goal, shut in (
+        ("ModifiedAStar", CORRIDOR_START, inside, "goal"),
+        ("JumpAStar", inside, CORRIDOR_START, "start"),
+    ):
+        status, stdout, _ = _main(
+            capsys, "plan", "--world", world, _at("start", start), _at("goal", goal),
+            "--planner", planner, "--out", out,
+        )  # fmt: skip
+        assert status == 1 and not out.exists()
+        assert "status      Infeasible: no path exists" in stdout
+        why = re.search(
+            rf"^why         the {shut} \((\S+), (\S+)\) lies in a closed region of (\d+) free "
+            r"cells \(\S+ m\^2\) that no move joins to the \w+'s region of ([\d,]+) cells",
+            stdout, re.M,
+        )  # fmt: skip
+        assert why, stdout
+        assert (float(why[1]), float(why[2])) == pytest.approx(inside)
+        # At most the room's free pixels; the other end's region is the larger.
+        assert 1 <= int(why[3]) <= 16 * 18 < int(why[4].replace(",", ""))
+
+
+def test_negative_coordinates_read_with_or_without_an_equals_sign(capsys, folder):
+    assert CORRIDOR_START[0] < 0
+    start = f"{CORRIDOR_START[0]!r},{CORRIDOR_START[1]!r}"
+    goal = f"{CORRIDOR_GOAL[0]!r},{CORRIDOR_GOAL[1]!r}"
+    paths = []
+    for name, words in (("spaced", ["--start", start]), ("joined", [f"--start={start}"])):
+        out = folder / f"negative_{name}"
+        status, _, err = _main(
+            capsys, "plan", "--world", folder / "corridor.yaml", *words, "--goal", goal,
+            "--planner", "ModifiedAStar", "--out", out,
+        )  # fmt: skip
+        assert status == 0, err
+        paths.append(_read_path(out))
+    np.testing.assert_array_equal(paths[0], paths[1])
+    np.testing.assert_allclose(paths[0][0], CORRIDOR_START)
+
+
+def test_show_writes_the_format_out_names_into_a_folder_or_refuses_it(capsys, folder, tmp_path):
+    world = ["show", "--world", folder / "corridor.yaml"]
+    for name, magic in (("map.png", b"\x89PNG"), ("map.svg", b"<?xml"), ("map.pdf", b"%PDF")):
+        assert _main(capsys, *world, "--out", tmp_path / name)[0] == 0
+        assert (tmp_path / name).read_bytes().startswith(magic), name
+    (tmp_path / "pictures").mkdir()
+    for out in (tmp_path / "pictures", tmp_path / "new_folder"):
+        status, stdout, _ = _main(capsys, *world, "--out", out)
+        assert status == 0 and f"wrote      {out / 'corridor.png'}" in stdout
+        assert (out / "corridor.png").read_bytes().startswith(b"\x89PNG")
+    status, _, err = _main(capsys, *world, "--out", tmp_path / "map.jpg")
+    assert status == 2 and len(err.strip().splitlines()) == 1
+    assert "--out" in err and "map.jpg" in err and ".png, .svg, .pdf, not .jpg" in err
+    assert not (tmp_path / "map.jpg").exists()
+    status, _, err = _main(capsys, "plan", "--case", "case3", "--out", tmp_path / "plan.svg")
+    assert status == 2 and "names a .svg file, but this command writes a folder" in err
+    assert not (tmp_path / "plan.svg").exists()
+
+
+BROKEN = {
+    "faces.obj": (b"v 0 0 0\nf 1 2 3\n", "a face refers to a vertex the file does not have"),
+    "header.ply": (
+        b"ply\nformat ascii 1.0\nelement vertex 1\nend_header\n1\n",
+        "lacks the element or property",
+    ),
+    "open.stl": (
+        b"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+        b"vertex 0 1 0\nendloop\nendfacet\nendsolid a\n",
+        "components are not watertight",
+    ),
+    "empty.map": (b"type octile\nheight 0\nwidth 0\nmap\n", "says 0 x 0 cells"),
+    "bytes.yaml": (b"\xff\xfe\x00", "is not valid YAML"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BROKEN))
+def test_a_malformed_world_file_is_one_line_naming_it_and_its_fault(capsys, tmp_path, name):
+    content, fault = BROKEN[name]
+    (tmp_path / name).write_bytes(content)
+    status, _, err = _main(capsys, "show", "--world", tmp_path / name, "--out", tmp_path / "o.png")
+    assert status == 2 and len(err.strip().splitlines()) == 1, err
+    assert str(tmp_path / name) in err and fault in err
+    assert "Traceback" not in err and not (tmp_path / "o.png").exists()
+
+
+@pytest.mark.parametrize(
+    ("content", "fault"),
+    [
+        (b"\xff\xfe\x00", "is not a text file"),
+        (b"a: {start: [1, 2]\nb: [", "is not valid YAML: "),
+        (b"a: {start: [1, 2], goal: [1, 2, 3]}\n", "a.goal must be an (x, y) pair"),
+        (b"- 1\n", "must map scenario names to {start, goal} entries"),
+    ],
+)
+def test_a_malformed_scenario_file_is_one_line_naming_it_and_its_fault(
+    capsys, tmp_path, content, fault
+):
+    scenarios = tmp_path / "scenarios.yaml"
+    scenarios.write_bytes(content)
+    status, _, err = _main(capsys, "show", "--scenarios", scenarios, "--out", tmp_path / "o.png")
+    assert status == 2 and len(err.strip().splitlines()) == 1, err
+    assert str(scenarios) in err and fault in err
 
 
 def test_plan_replaces_an_existing_folder_only_with_force(capsys, folder):
@@ -264,9 +381,10 @@ def test_movingai_reports_mismatches_of_a_planner_that_cuts_corners(capsys):
     status, out, _ = _main(
         capsys, "movingai", MOVINGAI / "arena.map.scen", "--planner", "GridAStar"
     )
-    assert status == 0  # GridAStar is not optimal under the benchmark's rules
+    # GridAStar cuts corners, so its paths are shorter than the benchmark's: not a match.
+    assert status == 1 and "GridAStar is not optimal under the benchmark's rules" in out
     matching = int(out.split("matching    ")[1].split(" of ")[0])
-    assert matching < 160 and "line " in out
+    assert matching < 160 and "ours - published -0.586" in out
 
 
 def test_movingai_refuses_a_map_of_another_size(capsys):
@@ -276,10 +394,52 @@ def test_movingai_refuses_a_map_of_another_size(capsys):
     assert status == 2 and "is for a 49 x 49 map" in err
 
 
-def test_show_draws_a_scenario_file(capsys, folder):
+def test_show_draws_a_readable_selection_of_a_scenario_file_and_says_which(capsys, folder):
     out = folder / "arena.png"
     status, stdout, _ = _main(capsys, "show", "--world", MOVINGAI / "arena.map", "--out", out)
-    assert status == 0 and "scenarios  160" in stdout and out.is_file()
+    scen = MOVINGAI / "arena.map.scen"
+    assert status == 0 and out.is_file()
+    assert f"scenarios  20 of 160 from {scen} drawn: --queries 0:20 (scenarios 2 to 21)" in stdout
+    status, stdout, _ = _main(
+        capsys, "show", "--world", MOVINGAI / "arena.map", "--queries", "150:", "--out", out
+    )
+    assert status == 0 and "10 of 160 from" in stdout and "(scenarios 152 to 161)" in stdout
+    for bad, message in (("x:3", "must be positions A:B"), ("170:", "chooses no scenario")):
+        status, _, err = _main(
+            capsys, "show", "--world", MOVINGAI / "arena.map", "--queries", bad, "--out", out
+        )
+        assert status == 2 and message in err and len(err.strip().splitlines()) == 1
+
+
+def test_show_figure_draws_the_chosen_scenarios_on_the_known_area_with_a_legend(tmp_path):
+    # The corridor inside a wide border of unknown pixels, as map_saver pads a map.
+    pad = 60
+    write_pgm(tmp_path / "padded.pgm", np.pad(corridor_pixels(), pad, constant_values=205))
+    world = load_world(write_map_yaml(tmp_path / "padded.yaml", "padded.pgm"))
+    # The same points as on the corridor map: the padding moves its cells by pad pixels.
+    (cx, cy), shift = CORRIDOR_ORIGIN, (pad * 0.05, pad * 0.05)
+    assert world.grid.origin == pytest.approx((cx, cy))
+
+    def at(column: int, row: int) -> tuple[float, float]:
+        x, y = pixel_centre(column, row)
+        return (x + shift[0], y + shift[1])
+
+    scenarios = [Scenario("a", at(10, 40), at(70, 40)), Scenario("b", at(5, 5), at(60, 10))]
+    figure = show_figure(world, load_robot(), scenarios)
+    (ax,) = figure.axes
+    labels = ax.get_legend_handles_labels()[1]
+    assert labels[:3] == ["free", "occupied", "unknown (blocked)"]
+    assert {"start", "goal", "start to goal (not a path)"} <= set(labels)
+    assert [text.get_text() for text in ax.texts] == ["a", "b"]
+    # Framed on the known cells with a margin of 2 %, not on the padded image.
+    (x0, y0), (x1, y1) = world.known_bounds()
+    width, height = CORRIDOR_SIZE
+    assert (x1 - x0, y1 - y0) == pytest.approx((width * 0.05, height * 0.05))
+    margin = 0.02 * max(x1 - x0, y1 - y0)
+    (left, right), (bottom, top) = ax.get_xlim(), ax.get_ylim()
+    assert (left, right, bottom, top) == pytest.approx(
+        (x0 - margin, x1 + margin, y0 - margin, y1 + margin)
+    )
 
 
 @pytest.mark.parametrize("command", ["plan", "show", "movingai"])
@@ -306,3 +466,18 @@ def test_force_never_replaces_the_working_folder_or_its_parents(capsys, folder, 
         )
         assert status == 2 and "holds the current folder" in err
     assert (work / "inside" / "mine.txt").read_text() == "keep"
+
+
+def test_the_same_plan_twice_writes_the_same_files(capsys, folder):
+    """RRTConnect's samples and the path simplification are drawn from --seed."""
+    query = [_at("start", CORRIDOR_START), _at("goal", CORRIDOR_GOAL), "--planner", "RRTConnect"]
+    outs = [folder / f"seeded_{k}" for k in range(2)]
+    for out in outs:
+        status, _, err = _main(
+            capsys, "plan", "--world", folder / "corridor.yaml", *query, "--seed", "3",
+            "--out", out,
+        )  # fmt: skip
+        assert status == 0, err
+    for name in ("path.csv", "trajectory.csv", "plan.png"):
+        assert (outs[0] / name).read_bytes() == (outs[1] / name).read_bytes(), name
+    assert "# seed,3" in (outs[0] / "trajectory.csv").read_text().splitlines()

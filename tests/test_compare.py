@@ -17,7 +17,13 @@ import pytest
 from ompl import tools as ot
 
 from gridplan_ompl import GridplanInputError, make_setup
-from gridplan_ompl.benchmark import PLANNER_FACTORIES, StudyConfig, run_study
+from gridplan_ompl.benchmark import (
+    DEFAULT_PLANNERS,
+    PLANNER_FACTORIES,
+    PLANNER_NAMES,
+    StudyConfig,
+    run_study,
+)
 from gridplan_ompl.benchmark import study as study_module
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -93,8 +99,8 @@ def test_study_writes_logs_database_table_and_figures(small_study):
     names = sorted(p.name for p in result.folder.iterdir())
     assert names == sorted(
         ["small.case1.log", "small.case1-paper-grid.log", "small.case3.log",
-         "small.case3-paper-grid.log", "small.db", "table1.md", "boxplots.png",
-         "paths_case3.png", "expanded_case3.png"]
+         "small.case3-paper-grid.log", "small.db", "table1.md", "scenarios.yaml",
+         "boxplots.png", "paths_case3.png", "expanded_case3.png"]
     )  # fmt: skip
     assert sorted(result.logs) == sorted(result.folder.glob("*.log"))
     assert not [p for p in config.out.iterdir() if p.name.startswith(".")]  # no staging left
@@ -330,6 +336,11 @@ def test_bad_study_options_are_refused_before_anything_runs(tmp_path, change, me
     with pytest.raises(GridplanInputError, match=message):
         run_study(config, show_progress=False)
     assert not (tmp_path / "out").exists()
+
+
+def test_the_names_the_command_line_offers_are_the_planners_a_study_makes():
+    # config.PLANNER_NAMES serves --help without loading the planners.
+    assert tuple(PLANNER_FACTORIES) == PLANNER_NAMES == DEFAULT_PLANNERS
 
 
 def test_every_planner_is_named_as_it_is_typed():

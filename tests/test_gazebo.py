@@ -25,9 +25,13 @@ from scipy.spatial.transform import Rotation
 from gridplan_ompl import GridplanInputError, JumpAStar, make_setup, time_parameterize
 from gridplan_ompl.cli import main
 from gridplan_ompl.gazebo import export_gazebo
+from gridplan_ompl.queries import QuerySolver
 from gridplan_ompl.resources import data_dir, default_robot_file, default_world_file
 from gridplan_ompl.staging import staged_folder
-from gridplan_ompl.world import write_ace_lab
+from gridplan_ompl.world import load_world, occupancy_mesh, write_ace_lab
+from gridplan_ompl.world.stl import read_stl
+
+from .maps import pixel_centre, write_corridor_map
 
 REPORT_SOURCE = Path(__file__).parent / "sdformat" / "sdformat_report.cpp"
 INSTALL_HINT = "apt-get install libsdformat-dev sdformat-sdf g++ pkg-config"
@@ -188,7 +192,8 @@ def test_exported_case2_world_parses_and_spawns_the_robot_at_the_start(
 
     robot = models["turtlebot2"]
     start = case2_trajectory.at(0.0)
-    assert robot["pose"] == pytest.approx([start.x, start.y, 0, 0, 0, start.theta])
+    # The pose as trajectory.csv wrote it: to 0.1 mm and 1e-4 rad.
+    assert robot["pose"] == pytest.approx([start.x, start.y, 0, 0, 0, start.theta], abs=5e-5)
     assert {link["name"] for link in robot["links"]} >= {"wheel_left_link", "wheel_right_link"}
     [drive] = ET.parse(export.world).getroot().iter("plugin")
     assert float(drive.findtext("wheel_separation")) == turtlebot.wheel_separation
@@ -206,14 +211,17 @@ def test_replayed_commands_drive_the_robot_along_the_trajectory(
     t = commands["t"]
     assert t[0] == 0 and t[-1] == pytest.approx(case2_trajectory.duration)
     np.testing.assert_allclose(values[-1, 1:], 0, atol=1e-9)  # at rest at the goal
-    # The wheel and body commands are one motion (differential-drive kinematics).
+    # The wheel and body commands are one motion (differential-drive kinematics), each
+    # written to its own precision: wheel speeds to 1e-3 rad/s, v and omega to 1e-4.
     r, b = turtlebot.wheel_radius, turtlebot.wheel_separation
     np.testing.assert_allclose(
-        r * (commands["wheel_left"] + commands["wheel_right"]) / 2, commands["v"], atol=1e-9
-    )
+        r * (commands["wheel_left"] + commands["wheel_right"]) / 2, commands["v"],
+        atol=r * 5e-4 + 5e-5 + 1e-12,
+    )  # fmt: skip
     np.testing.assert_allclose(
-        r * (commands["wheel_right"] - commands["wheel_left"]) / b, commands["omega"], atol=1e-9
-    )
+        r * (commands["wheel_right"] - commands["wheel_left"]) / b, commands["omega"],
+        atol=2 * r * 5e-4 / b + 5e-5 + 1e-12,
+    )  # fmt: skip
     # Holding each command until the next row, a unicycle from the spawn pose follows the
     # trajectory and ends at its goal.
     dt, v, omega = np.diff(t), commands["v"][:-1], commands["omega"][:-1]
@@ -222,8 +230,8 @@ def test_replayed_commands_drive_the_robot_along_the_trajectory(
     heading = theta[:-1] + omega * dt / 2  # mean heading over each step
     x = start.x + np.concatenate([[0.0], np.cumsum(v * dt * np.cos(heading))])
     y = start.y + np.concatenate([[0.0], np.cumsum(v * dt * np.sin(heading))])
-    planned = case2_trajectory.sample(0.01)  # the times Trajectory.to_csv wrote
-    np.testing.assert_array_equal(planned.t, t)
+    planned = case2_trajectory.sample(0.01)  # the times Trajectory.to_csv wrote, to 1 us
+    np.testing.assert_allclose(planned.t, t, rtol=0, atol=5e-7)
     assert np.hypot(x - planned.x, y - planned.y).max() < 0.02
     assert np.hypot(x[-1] - planned.x[-1], y[-1] - planned.y[-1]) < 0.02
 
@@ -268,6 +276,7 @@ def test_an_existing_folder_is_replaced_only_with_force(case2_csv, tmp_path):
     assert sorted(p.name for p in out.iterdir()) == sorted(
         p.name for p in (export.world, export.commands, export.robot, export.mesh)
     )
+    assert export.world_name == "ace_lab" and export.walls is None
 
 
 def test_a_failure_while_writing_leaves_no_partial_folder(tmp_path):
@@ -290,3 +299,72 @@ def test_cli_exports_and_reports_bad_input_in_one_line(case2_csv, tmp_path, caps
     assert status == 2
     assert error.count("\n") == 1 and "not found" in error and "Traceback" not in error
     assert not (tmp_path / "x").exists()
+
+
+@pytest.fixture(scope="module")
+def corridor_export(tmp_path_factory, turtlebot):
+    """A trajectory across the corridor map and the map's world file."""
+    folder = tmp_path_factory.mktemp("corridor")
+    world_file = write_corridor_map(folder)
+    world = load_world(world_file)
+    start, goal = pixel_centre(10, 40), pixel_centre(70, 40)
+    solver = QuerySolver(world, turtlebot, "JumpAStar", world.resolution, 5.0, start, goal)
+    result = solver.solve(start, goal)
+    assert result.solved
+    trajectory = time_parameterize(solver.simplified(result.path), turtlebot, si=solver.si)
+    trajectory.to_csv(folder / "trajectory.csv")
+    return world, folder / "trajectory.csv", trajectory
+
+
+def test_an_occupancy_map_exports_as_walls_that_libsdformat_loads(
+    sdformat, corridor_export, tmp_path, turtlebot
+):
+    world, csv, trajectory = corridor_export
+    export = export_gazebo(csv, tmp_path / "gazebo", world=world, wall_height=1.5)
+    assert (export.world_name, export.walls) == ("corridor", 1.5)
+    report = sdformat(export.world)
+    assert report["errors"] == []
+    [gazebo] = report["worlds"]
+    assert gazebo["name"] == "corridor"
+    models = {model["name"]: model for model in gazebo["models"]}
+    assert set(models) == {"corridor", "turtlebot2", "ground_plane"}
+    assert models["corridor"]["static"] is True
+    for mesh in _meshes(models["corridor"]):
+        assert _resolved(mesh).samefile(export.mesh)
+    # The walls are the blocked cells as boxes of the stated height, and nothing else.
+    walls, boxes = read_stl(export.mesh), occupancy_mesh(world, 1.5)
+    np.testing.assert_allclose(
+        np.sort(walls.vertices[walls.faces].reshape(-1, 9), axis=0),
+        np.sort(np.asarray(boxes.vertices)[np.asarray(boxes.faces)].reshape(-1, 9), axis=0),
+        atol=1e-6,
+    )
+    start = trajectory.at(0.0)
+    expected = [start.x, start.y, 0, 0, 0, start.theta]
+    assert models["turtlebot2"]["pose"] == pytest.approx(expected, abs=5e-5)
+
+
+def test_a_mesh_world_in_another_format_exports_as_stl(sdformat, corridor_export, tmp_path):
+    world, csv, _ = corridor_export
+    obj = tmp_path / "hall" / "world.obj"  # a generic stem: the world is named after its folder
+    obj.parent.mkdir()
+    occupancy_mesh(world).export(obj)
+    mesh_world = load_world(obj)
+    export = export_gazebo(csv, tmp_path / "gazebo", world=mesh_world)
+    assert export.mesh.name == "hall.stl" and export.walls is None
+    assert sdformat(export.world)["errors"] == []
+    exported = read_stl(export.mesh)
+    assert exported.faces.shape == np.asarray(mesh_world.mesh.faces).shape
+    np.testing.assert_allclose(
+        np.sort(exported.vertices, axis=0), np.sort(np.asarray(mesh_world.mesh.vertices), axis=0)
+    )
+
+
+def test_a_trajectory_from_another_world_is_refused(case2_csv, corridor_export, tmp_path, capsys):
+    world, corridor_csv, _ = corridor_export
+    with pytest.raises(GridplanInputError, match=r"leaves the floor of world 'corridor'"):
+        export_gazebo(case2_csv, tmp_path / "gazebo", world=world)
+    out = tmp_path / "lab"
+    status = main(["export-gazebo", "--trajectory", str(corridor_csv), "--out", str(out)])
+    error = capsys.readouterr().err
+    assert status == 2 and "leaves the floor of world 'ace_lab'" in error
+    assert error.count("\n") == 1 and not out.exists()

@@ -25,6 +25,7 @@ from gridplan_ompl import load_robot
 from gridplan_ompl.cli import main
 from gridplan_ompl.collision import CollisionModel
 from gridplan_ompl.queries import QuerySolver
+from gridplan_ompl.trajectory.samples import DECIMALS
 from gridplan_ompl.world import OCCUPIED, UNKNOWN, load_world, read_map_yaml
 from gridplan_ompl.world.ros_bag import INSTALL_HINT, meant_float32
 from gridplan_ompl.world.ros_map import map_server_values, read_map_image
@@ -198,11 +199,17 @@ def test_the_costmap_recorded_by_someone_else_blocks_its_lethal_cells(tmp_path):
     assert local.frame == "odom" and local.grid.shape == (60, 60)
 
 
-def test_show_and_plan_on_the_recorded_bag_take_one_command_each(tmp_path, capsys):
+def test_a_bag_file_of_a_generic_name_is_named_after_its_folder(tmp_path):
+    (tmp_path / "house").mkdir()
+    shutil.copy(COSTMAP_BAG, tmp_path / "house" / "map.bag")
+    assert load_world(tmp_path / "house" / "map.bag", map_topic=GLOBAL_COSTMAP).name == "house"
+
+
+def test_show_plan_and_export_gazebo_on_the_recorded_bag_take_one_command_each(tmp_path, capsys):
     world_options = ["--world", str(COSTMAP_BAG), "--map-topic", GLOBAL_COSTMAP]
     assert main(["show", *world_options, "--out", str(tmp_path / "house.png")]) == 0
     shown = capsys.readouterr().out
-    assert "scenarios  2 from" in shown and (tmp_path / "house.png").stat().st_size > 0
+    assert "scenarios  2 of 2 from" in shown and (tmp_path / "house.png").stat().st_size > 0
     out = tmp_path / "plan"
     assert main(["plan", *world_options, "--case", "kitchen_to_bedroom", "--out", str(out)]) == 0
     world = load_world(COSTMAP_BAG, map_topic=GLOBAL_COSTMAP)
@@ -214,6 +221,14 @@ def test_show_and_plan_on_the_recorded_bag_take_one_command_each(tmp_path, capsy
     radius = load_robot().radius
     low, high = blocked_squares(world.grid.blocked, world.grid.origin, world.resolution)
     assert path_clearance(path, low, high, radius) >= radius
+    gazebo = tmp_path / "gazebo"
+    export = ["export-gazebo", "--trajectory", str(out / "trajectory.csv"), "--out", str(gazebo)]
+    assert main([*export, "--world", str(COSTMAP_BAG)]) == 2  # the bag has no /map
+    assert "(choose one with --map-topic)" in capsys.readouterr().err and not gazebo.exists()
+    assert main([*export, *world_options]) == 0
+    exported = capsys.readouterr().out
+    assert "world 'base_cmaps' (the blocked cells extruded to walls 2 m high)" in exported
+    assert (gazebo / "base_cmaps.stl").stat().st_size > 0
 
 
 def _truncated(source: Path, target: Path) -> Path:
@@ -354,6 +369,12 @@ def _yaw(q) -> float:
     return 2 * math.atan2(q.z, q.w)
 
 
+def _as_written(name: str) -> float:
+    """How far a value of the quantity ``name`` in our CSVs may lie from the one the bag
+    carries: half a unit in the last of the decimals they write it with."""
+    return 0.5 * 10.0 ** -DECIMALS[name] + 1e-12
+
+
 def _table(path: Path) -> dict[str, np.ndarray]:
     lines = [line for line in path.read_text().splitlines() if not line.startswith("#")]
     values = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
@@ -446,10 +467,16 @@ def test_the_plan_bag_holds_the_map_the_path_and_the_trajectory(written, depot):
     trajectory = _table(written / "plan" / "trajectory.csv")
     stamps = np.array([stamp for stamp, _ in messages["/cmd_vel"]])
     assert stamps[0] == start and (np.diff(stamps) > 0).all()
-    np.testing.assert_allclose((stamps - start) / 1e9, trajectory["t"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(
+        (stamps - start) / 1e9, trajectory["t"], rtol=0, atol=_as_written("t")
+    )
     twists = [twist for _, twist in messages["/cmd_vel"]]
-    np.testing.assert_allclose([t.linear.x for t in twists], trajectory["v"], rtol=0, atol=1e-12)
-    np.testing.assert_allclose([t.angular.z for t in twists], trajectory["omega"], atol=1e-12)
+    np.testing.assert_allclose(
+        [t.linear.x for t in twists], trajectory["v"], rtol=0, atol=_as_written("v")
+    )
+    np.testing.assert_allclose(
+        [t.angular.z for t in twists], trajectory["omega"], rtol=0, atol=_as_written("omega")
+    )
     assert max(trajectory["v"]) > 0.1 and all(t.linear.y == t.angular.x == 0 for t in twists)
 
 
@@ -462,8 +489,8 @@ def test_stamped_cmd_vel_carries_its_log_time_in_base_footprint(written):
         messages["/cmd_vel"], trajectory["t"], trajectory["v"], strict=True
     ):
         assert _stamp(twist.header) == stamp and twist.header.frame_id == "base_footprint"
-        assert (stamp - start) / 1e9 == pytest.approx(t, abs=1e-9)
-        assert twist.twist.linear.x == pytest.approx(v, abs=1e-12)
+        assert (stamp - start) / 1e9 == pytest.approx(t, abs=_as_written("t"))
+        assert twist.twist.linear.x == pytest.approx(v, abs=_as_written("v"))
 
 
 def test_the_physics_run_is_odometry_and_tf_in_nav2_frames(written):
@@ -475,7 +502,7 @@ def test_the_physics_run_is_odometry_and_tf_in_nav2_frames(written):
     stamps = np.array([stamp for stamp, _ in odometry])
     assert (np.diff(stamps) > 0).all() and stamps[0] == start
     assert [stamp for stamp, _ in transforms] == stamps.tolist()
-    np.testing.assert_allclose((stamps - start) / 1e9, executed["t"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose((stamps - start) / 1e9, executed["t"], rtol=0, atol=_as_written("t"))
     x0, y0, heading0 = executed["x"][0], executed["y"][0], executed["theta"][0]
     for k, ((stamp, odom), (_, tf)) in enumerate(zip(odometry, transforms, strict=True)):
         assert _stamp(odom.header) == stamp and odom.header.frame_id == "odom"
@@ -487,20 +514,22 @@ def test_the_physics_run_is_odometry_and_tf_in_nav2_frames(written):
         # map -> odom is the start pose; composed with odom -> base_footprint, the pose run.
         a, b = to_odom.transform, to_base.transform
         assert (a.translation.x, a.translation.y, _yaw(a.rotation)) == pytest.approx(
-            (x0, y0, heading0), abs=1e-12
+            (x0, y0, heading0), abs=_as_written("x")
         )
         turn = _yaw(a.rotation)
         x = a.translation.x + math.cos(turn) * b.translation.x - math.sin(turn) * b.translation.y
         y = a.translation.y + math.sin(turn) * b.translation.x + math.cos(turn) * b.translation.y
-        assert (x, y) == pytest.approx((executed["x"][k], executed["y"][k]), abs=1e-9)
+        assert (x, y) == pytest.approx((executed["x"][k], executed["y"][k]), abs=_as_written("x"))
         heading = turn + _yaw(b.rotation)
         assert math.remainder(heading - executed["theta"][k], math.tau) == pytest.approx(
-            0, abs=1e-9
+            0, abs=_as_written("theta")
         )
         pose = odom.pose.pose
         assert (pose.position.x, pose.position.y) == (b.translation.x, b.translation.y)
-        assert odom.twist.twist.linear.x == pytest.approx(executed["v"][k], abs=1e-12)
-        assert odom.twist.twist.angular.z == pytest.approx(executed["omega"][k], abs=1e-12)
+        assert odom.twist.twist.linear.x == pytest.approx(executed["v"][k], abs=_as_written("v"))
+        assert odom.twist.twist.angular.z == pytest.approx(
+            executed["omega"][k], abs=_as_written("omega")
+        )
     first = odometry[0][1].pose.pose
     assert (first.position.x, first.position.y, _yaw(first.orientation)) == (0.0, 0.0, 0.0)
 

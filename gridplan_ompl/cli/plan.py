@@ -6,42 +6,34 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import numpy as np
-from ompl import base as ob
-
-from ..bag_writer import BagRun
-from ..checks import Point
 from ..errors import GridplanInputError
-from ..planners import GridPlanner
-from ..queries import QueryResult, QuerySolver
-from ..robot import Robot, load_robot
-from ..staging import staged_folder
-from ..trajectory import time_parameterize
-from ..trajectory.inputs import path_points
-from ..world import (
-    World,
-    default_resolution,
-    draw_footprint,
-    floor_plan_figure,
-    footprint_radius,
-)
 from .options import (
     FIGURE_DPI,
     add_bag_options,
     add_map_topic_option,
     add_planner_option,
     add_query_options,
+    add_seed_option,
     add_world_options,
     check_bag_option,
     describe_world,
     load_world_option,
+    output_folder,
     query_points,
     write_bag_option,
 )
 
 if TYPE_CHECKING:
+    import numpy as np
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from ompl import base as ob
+
+    from ..checks import Point
+    from ..planners import GridPlanner
+    from ..queries import QueryResult
+    from ..robot import Robot
+    from ..world import World
 
 DEFAULT_PLANNER = "JumpAStar"
 DEFAULT_TIME_LIMIT = 10.0
@@ -56,10 +48,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "plan",
         help="plan one query on any world and write its path, trajectory and picture",
         description="Plan from --start to --goal (or the scenario --case) on the world and "
-        "write OUT/path.csv (the planner's path, header x,y), OUT/trajectory.csv (the "
-        "smooth TOPP-RA trajectory along the simplified path) and OUT/plan.png (floor "
-        "plan, robot footprint at start and goal, path, expanded cells). Nothing is "
-        "written unless the planner finds a path.",
+        "write OUT/path.csv (the planner's path, header x,y, to 0.1 mm), OUT/trajectory.csv "
+        "(the smooth TOPP-RA trajectory along the simplified path, a sample every 10 ms, the "
+        "seed in its header) and OUT/plan.png (floor plan, robot footprint at start and "
+        "goal, path, expanded cells). Nothing is written unless the planner finds a path.",
     )
     plan.set_defaults(run=run)
     add_query_options(plan)
@@ -97,12 +89,26 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "--force", action="store_true", help="replace an existing --out folder (and --bag)"
     )
     add_bag_options(plan)
+    add_seed_option(plan, "OMPL's random numbers (the path simplification, a sampling planner)")
 
 
 def run(args: argparse.Namespace) -> int:
     from ompl import util as ou
 
+    from ..bag_writer import BagRun
+    from ..planners import GridPlanner
+    from ..problem import seed_ompl
+    from ..queries import QuerySolver
+    from ..robot import load_robot
+    from ..staging import staged_folder
+    from ..trajectory import time_parameterize
+    from ..trajectory.inputs import path_points
+    from ..trajectory.samples import write_columns
+    from ..world import default_resolution
+
     ou.setLogLevel(ou.LOG_ERROR)
+    seed_ompl(args.seed)
+    output_folder(args.out, ", ".join(OUTPUTS))
     if args.out.exists() and not args.force:  # before planning, not after it
         raise GridplanInputError(f"folder {args.out} already exists; {OUT_FIX}")
     check_bag_option(args)
@@ -121,6 +127,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"expanded    {expanded}")
     print(f"planning    {result.planning_time:.3f} s")
     if not result.solved:
+        closed = solver.closed_region(start, goal)
+        if closed is not None:
+            print(f"why         {closed}")
         print("no path found: nothing written")
         return 1
     print(f"length      {result.length:.3f} m ({len(result.path)} waypoints)")
@@ -128,10 +137,9 @@ def run(args: argparse.Namespace) -> int:
     trajectory = time_parameterize(simplified, robot, mode="smooth", si=solver.si)
     print(f"trajectory  {trajectory.duration:.2f} s (smooth TOPP-RA along the simplified path)")
     with staged_folder(args.out, args.force, OUT_FIX) as staging:
-        np.savetxt(
-            staging / "path.csv", result.path, fmt="%.17g", delimiter=",", header="x,y", comments=""
-        )
-        trajectory.to_csv(staging / "trajectory.csv")
+        with (staging / "path.csv").open("w") as out:
+            write_columns(out, ("x", "y"), {"x": result.path[:, 0], "y": result.path[:, 1]})
+        trajectory.to_csv(staging / "trajectory.csv", notes={"seed": args.seed})
         figure = plan_figure(
             world, robot, solver.planner, result, path_points(simplified), start, goal
         )
@@ -151,10 +159,17 @@ def plan_figure(
     goal: Point,
 ) -> Figure:
     """The floor plan with the expanded cells, the path and the robot at start and goal."""
+    import numpy as np
+
+    from ..planners import GridPlanner
+    from ..world import draw_footprint, floor_plan_figure, footprint_radius
+
     title = f"{planner.getName()} on {world.name}: length {result.length:.3f}"
     if result.expanded is not None:
         title += f", {result.expanded} expanded nodes"
-    figure, ax = floor_plan_figure(world, robot, title)
+    figure, ax = floor_plan_figure(
+        world, robot, title, include=np.vstack([result.path, simplified, [start, goal]])
+    )
     if isinstance(planner, GridPlanner):
         _draw_expanded(ax, planner)
     path = result.path
@@ -172,6 +187,8 @@ def plan_figure(
 
 def _draw_expanded(ax: Axes, planner: GridPlanner) -> None:
     """The cells the last search expanded, as a translucent raster over the floor plan."""
+    import numpy as np
+
     graph = planner.search_graph()
     centres = planner.expanded_cells()
     if graph is None or len(centres) == 0:

@@ -11,9 +11,11 @@ from .options import (
     add_map_topic_option,
     add_planner_option,
     add_query_options,
+    add_seed_option,
     add_world_options,
     check_bag_option,
     load_world_option,
+    output_folder,
     query_points,
     write_bag_option,
 )
@@ -87,12 +89,14 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "--force", action="store_true", help="replace an existing OUT folder (and --bag)"
     )
     add_bag_options(simulate)
+    add_seed_option(simulate, "OMPL's random numbers (the path simplification, a sampling planner)")
 
 
 def run(args: argparse.Namespace) -> int:
     from ompl import util as ou
 
     from ..bag_writer import BagRun
+    from ..problem import seed_ompl
     from ..robot import load_robot
     from ..simulation import build_model, planned_clearance, simulate_trajectory
     from ..simulation.controllers import controller_named
@@ -100,6 +104,8 @@ def run(args: argparse.Namespace) -> int:
     from ..staging import staged_folder
 
     ou.setLogLevel(ou.LOG_ERROR)
+    seed_ompl(args.seed)
+    output_folder(args.out, "executed.csv, simulate.json, simulate.png")
     controller_named(args.controller)  # refused before the planning starts
     check_bag_option(args)
     # Staged first, so an existing OUT is refused before the planning starts.
@@ -152,7 +158,9 @@ def _plan(
     )
     result = solver.solve(start, goal)
     if not result.solved:
-        raise GridplanInputError(f"{args.planner} found no path: {result.status}")
+        closed = solver.closed_region(start, goal)
+        why = f" ({closed})" if closed is not None else ""
+        raise GridplanInputError(f"{args.planner} found no path: {result.status}{why}")
     simplified = solver.simplified(result.path)
     trajectory = time_parameterize(simplified, robot, mode="smooth", si=solver.si)
     query = {
@@ -162,5 +170,6 @@ def _plan(
         "planner": args.planner,
         "resolution": resolution,
         "safety_margin": margin,
+        "seed": args.seed,
     }
     return result.path, trajectory, query

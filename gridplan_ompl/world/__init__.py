@@ -23,8 +23,22 @@ from .occupancy import (
 )
 from .ros_bag import load_ros_bag
 from .ros_map import load_ros_map, map_server_values, read_map_yaml
-from .scenarios import Scenario, load_scenarios, own_scenarios, scenarios_beside
-from .world import Bounds, World, default_resolution, load_world, world_digest
+from .scenarios import (
+    Scenario,
+    load_scenarios,
+    own_scenarios,
+    scenarios_beside,
+    write_scenarios,
+)
+from .world import (
+    Bounds,
+    World,
+    default_resolution,
+    first_off_floor,
+    floor_text,
+    load_world,
+    world_digest,
+)
 
 if TYPE_CHECKING:
     from .ace_lab import ace_lab_parts, build_ace_lab, write_ace_lab
@@ -46,7 +60,9 @@ __all__ = [
     "default_resolution",
     "draw_floor_plan",
     "draw_footprint",
+    "first_off_floor",
     "floor_plan_figure",
+    "floor_text",
     "footprint_radius",
     "load_mesh_world",
     "load_movingai_map",
@@ -64,6 +80,7 @@ __all__ = [
     "view_box",
     "world_digest",
     "write_ace_lab",
+    "write_scenarios",
 ]
 
 # The lab generator builds its solids with trimesh: loaded on first use, so that planning

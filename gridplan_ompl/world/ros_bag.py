@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import GridplanInputError
+from .names import world_name
 from .occupancy import OccupancyWorld
 from .ros_map import MAX_MAP_CELLS, occupancy_cells
 
@@ -181,7 +182,8 @@ def _check_not_rotated(orientation: Any, where: str) -> None:
 
 
 def _bag_name(path: Path) -> str:
-    return path.name if path.is_dir() else path.stem
+    """A rosbag2 folder's name; a bag file is named as any world file is (``world_name``)."""
+    return path.name if path.is_dir() else world_name(path)
 
 
 def _one_line(err: BaseException) -> str:

@@ -1,0 +1,16 @@
+"""Numbers and names that the command line states in its help and other modules act on.
+
+Kept to the standard library, so that ``gridplan --help`` shows them without loading
+numpy, OMPL or Dask (see cli/__init__.py); the modules that act on them import them from
+here: the queries per chunk (queries.py), how often a task may lose its worker
+(cluster.py), the storage formats of a written bag (bag_writer.py).
+"""
+
+# Queries per chunk: what a lost worker or an interrupted run costs at most (per worker),
+# against a task's round trip on a cluster (5 to 12 ms).
+CHUNK_QUERIES = 20
+# How often a task on a LocalCluster may lose its worker and still be run again (Dask's
+# distributed.scheduler.allowed-failures, and its default): the next loss reports it.
+ALLOWED_FAILURES = 3
+# The storage formats of a rosbag2 bag we write, the default first.
+BAG_STORAGES = ("mcap", "sqlite3")
