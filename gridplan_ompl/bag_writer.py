@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from .constants import BAG_STORAGES
 from .errors import GridplanInputError
 from .world import MeshWorld, OccupancyWorld, World
 from .world.occupancy import OCCUPIED, UNKNOWN
@@ -42,7 +43,6 @@ if TYPE_CHECKING:
     from .simulation.run import ExecutedRun
     from .trajectory import Trajectory
 
-STORAGES = ("mcap", "sqlite3")
 MAP_FRAME, ODOM_FRAME, BASE_FRAME = "map", "odom", "base_footprint"
 OCCUPANCY_GRID = "nav_msgs/msg/OccupancyGrid"
 PATH = "nav_msgs/msg/Path"
@@ -73,7 +73,7 @@ def write_bag(
     name: str,
     run: BagRun,
     *,
-    storage: str = STORAGES[0],
+    storage: str = BAG_STORAGES[0],
     stamped: bool = False,
     start_ns: int | None = None,
 ) -> dict[str, int]:

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 
 from ompl import util as ou
 
+from .constants import ALLOWED_FAILURES
 from .errors import GridplanInputError, GridplanTaskError
 
 if TYPE_CHECKING:
@@ -36,9 +37,6 @@ if TYPE_CHECKING:
 
 # Seconds to wait for an existing scheduler to answer: a wrong address fails fast.
 CONNECT_TIMEOUT = 5.0
-# How often a task on a LocalCluster may lose its worker and still be run again (Dask's
-# distributed.scheduler.allowed-failures, and its default): the next loss reports it.
-ALLOWED_FAILURES = 3
 # Dask's settings while a LocalCluster runs. Its nannies restart a worker that dies; but
 # Dask would also close a nanny for good once its worker has been missing for 15 s after a
 # loss, which a task that crashes its workers again and again makes likely (a worker may

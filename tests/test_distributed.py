@@ -43,7 +43,7 @@ from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
 from gridplan_ompl.planners import ModifiedAStar
 from gridplan_ompl.queries import CHUNK_QUERIES, solve_queries, solve_queries_on
 from gridplan_ompl.staging import unfinished_results
-from gridplan_ompl.world import load_movingai_map, load_movingai_queries
+from gridplan_ompl.world import load_movingai_map, load_movingai_queries, load_scenarios
 
 from .faults import PlannerOnWorkers, crash, grid_a_star_named_crash
 from .terminal import gridplan_in_terminal
@@ -202,7 +202,7 @@ def test_movingai_queries_on_the_cluster_find_what_one_process_finds(scheduler):
 
 
 def test_a_task_with_a_planner_the_worker_does_not_know_fails_in_one_line(client, tmp_path):
-    experiment = Experiment("case3", ("NoSuchPlanner",), 0.05, False)
+    experiment = Experiment(load_scenarios()["case3"], ("NoSuchPlanner",), 0.05, False, True)
     task = Task("case3 NoSuchPlanner", run_experiment_task, (_config(tmp_path), experiment))
     with pytest.raises(GridplanTaskError) as raised:
         run_tasks(client, [task])
@@ -392,7 +392,9 @@ def test_a_lost_scheduler_is_one_line_and_resume_continues_in_process(tmp_path, 
         "same command with --resume continues from there\n"
     )
     assert not out.exists()
-    assert main([*command, "--resume"]) == 0  # in this process, without the cluster
+    assert main([*command, "--resume", "--seed", "2"]) == 2  # PRMstar would draw otherwise
+    assert "of other settings (--seed: 1 there, 2 here)" in capsys.readouterr().err
+    status = main([*command, "--resume"])  # in this process, without the cluster
     assert (
         f"resumed     {len(kept)} of {3 * CHUNK_QUERIES} queries kept from {staging}, "
         f"{3 * CHUNK_QUERIES - len(kept)} to solve\n"
@@ -406,6 +408,8 @@ def test_a_lost_scheduler_is_one_line_and_resume_continues_in_process(tmp_path, 
         assert by_line[line]["planning_time"] == repr(result.planning_time)
         assert by_line[line]["length"] == repr(result.length)
     assert all(row["status"] for row in rows)
+    # PRMstar's lengths are not the grid's: exit 0 only if every one matched all the same.
+    assert status == (0 if all(row["matches"] == "1" for row in rows) else 1)
 
 
 def test_a_cluster_run_leaves_no_process_of_its_own(scheduler):

@@ -1,7 +1,8 @@
 """Run a planner-comparison study: ompl.tools.Benchmark experiments per case, then outputs.
 
-Each case is one experiment with every planner on the study's grid and, when grid
-planners take part, a second one with them on the paper's grid (for Table I). The
+Each case is one experiment with every planner on the study's grid and, on the lab when
+grid planners take part, a second one with them on the paper's grid (for Table I). The
+cases are a scenario file's, or queries drawn at random (``random_queries``). The
 experiments run in this process, or on a Dask cluster (distributed.py), as tasks that each
 bring back a Part: some of an experiment's planners, their log and their recorder. Each
 part is kept in the study's staging folder (``OUT/.NAME.partial``, with the study's
@@ -9,6 +10,11 @@ configuration) as it arrives, so that an interrupted or failed study can be resu
 running only the missing parts. The outputs are written into another staging folder
 beside the destination and moved into place only once complete, so an interrupted or
 failed study never leaves files that look finished.
+
+OMPL's random numbers (the sampling planners', the path simplification's) are seeded with
+the study's ``seed`` before the experiments in this process, and at the start of each
+task on a cluster, so a study run the same way twice makes the same draws. The seed is an
+experiment parameter of every log (``study_seed``).
 """
 
 from __future__ import annotations
@@ -27,12 +33,12 @@ from ompl import base as ob
 from ompl import tools as ot
 from tqdm import tqdm
 
-from ..checks import positive_number
+from ..checks import positive_number, seed
 from ..cluster import Cluster, Task
 from ..errors import GridplanInputError
 from ..grid import GridSpec
-from ..problem import make_setup
-from ..resources import default_world_file
+from ..problem import make_setup, seed_ompl
+from ..resources import default_scenarios_file, default_world_file
 from ..robot import Robot, load_robot
 from ..staging import (
     check_destination,
@@ -47,9 +53,11 @@ from ..world import (
     default_resolution,
     load_scenarios,
     load_world,
-    scenarios_beside,
+    own_scenarios,
     world_digest,
+    write_scenarios,
 )
+from .config import DEFAULT_CASES, MAX_DEFAULT_CASES, StudyConfig
 from .distributed import run_on_cluster
 from .figures import write_figures
 from .interrupts import DeferredInterrupt
@@ -62,43 +70,6 @@ from .table import write_table
 if TYPE_CHECKING:
     from ..trajectory import Trajectory
 
-# The lab's cases, the paper's three; another world's study takes every scenario of its
-# file, if there are at most MAX_DEFAULT_CASES of them.
-DEFAULT_CASES = ("case1", "case2", "case3")
-MAX_DEFAULT_CASES = 20
-DEFAULT_PLANNERS = tuple(PLANNER_FACTORIES)
-
-
-@dataclass(frozen=True)
-class StudyConfig:
-    """What to compare, where. Outputs go to ``out / name``.
-
-    ``world`` is a world file (None: the shipped lab) and ``scenarios`` its scenario file
-    (None: the one beside the world file). ``cases`` None means the lab's three cases, or
-    every scenario of another file. ``resolution`` None is the world's own
-    (``default_resolution``: 5 cm on a mesh, a map's cell size), and ``name`` None the
-    world's name. ``simulate`` drives every solved run's trajectory in MuJoCo with the
-    tracking controller and records how far the robot strayed and what it touched.
-    ``resume`` continues the unfinished study of these options in ``out / .NAME.partial``
-    (see run_study); ``force`` replaces an existing study folder and, without ``resume``,
-    deletes an unfinished study's staging folder.
-    """
-
-    name: str | None = None
-    cases: tuple[str, ...] | None = None
-    planners: tuple[str, ...] = DEFAULT_PLANNERS
-    runs: int = 10
-    time_limit: float = 5.0
-    memory_limit_mb: float = 4096.0
-    resolution: float | None = None
-    out: Path = Path("results")
-    force: bool = False
-    world: Path | None = None
-    scenarios: Path | None = None
-    allow_unknown: bool = False
-    simulate: bool = False
-    resume: bool = False
-
 
 @dataclass
 class StudyResult:
@@ -110,6 +81,7 @@ class StudyResult:
     table: Path
     figures: list[Path]
     logs: list[Path]
+    scenarios: Path  # the cases that ran, as a scenario file
     kept: int
     ran: int
 
@@ -121,24 +93,26 @@ class _Study:
     name: str
     world: World
     robot: Robot
-    scenarios: dict[str, Scenario]  # the cases, in the study's order
     resolution: float
-    paper_grid: bool  # the lab: Table I on the paper's grid too
+    lab: bool  # the shipped lab: Table I on the paper's grid too
 
 
 @dataclass(frozen=True)
 class Experiment:
-    """One ompl.tools.Benchmark of a study: some planners on one case at one resolution."""
+    """One ompl.tools.Benchmark of a study: some planners on one case at one resolution.
+    ``paper_case`` tells the paper's own cases (the lab's, from its shipped scenario
+    file), whose Table I numbers the paper gives."""
 
-    case: str
+    case: Scenario
     planners: tuple[str, ...]
     resolution: float
     paper_grid: bool
+    paper_case: bool
 
     @property
     def name(self) -> str:
         # Planner Arena names an experiment by the last word of the benchmark's name.
-        return f"{self.case}-paper-grid" if self.paper_grid else self.case
+        return f"{self.case.name}-paper-grid" if self.paper_grid else self.case.name
 
 
 @dataclass(frozen=True)
@@ -170,10 +144,11 @@ def run_study(
     destination = Path(config.out) / study.name
     fix = "choose another --name or pass --force"
     check_destination(destination, config.force, fix)
-    experiments = _experiments(config, study)
+    cases, paper_cases = _cases(config, study)
+    experiments = _experiments(config, study, cases, paper_cases)
     with resumable(
         unfinished_run_folder(destination),
-        _configuration(config, study),
+        _configuration(config, study, cases, paper_cases),
         config.resume,
         config.force,
         "task",
@@ -188,6 +163,7 @@ def run_study(
 
         missing = _missing(experiments, parts, one_planner_each=cluster is not None)
         if missing and cluster is None:
+            seed_ompl(config.seed)
             _run_experiments(config, study, missing, arrived, show_progress)
         elif missing and cluster is not None:
             tasks = _planner_tasks(config, missing)
@@ -200,9 +176,10 @@ def run_study(
                 ot.computeViews(str(database), False)
             table = write_table(database, staging / "table1.md")
             figures = write_figures(
-                database, recorders, study.world, study.robot, study.scenarios,
-                study.resolution, staging,
+                database, recorders, study.world, study.robot, cases, study.resolution, staging,
             )  # fmt: skip
+            note = _scenarios_note(config, study)
+            scenarios = write_scenarios(cases, staging / SCENARIOS_FILE, note)
 
     def moved(path: Path) -> Path:
         return destination / path.name
@@ -213,20 +190,28 @@ def run_study(
         table=moved(table),
         figures=[moved(f) for f in figures],
         logs=[moved(log) for log in logs],
+        scenarios=moved(scenarios),
         kept=kept,
         ran=len(missing),
     )
 
 
-def _configuration(config: StudyConfig, study: _Study) -> dict[str, str]:
+def _configuration(
+    config: StudyConfig, study: _Study, cases: dict[str, Scenario], paper_cases: set[str]
+) -> dict[str, str]:
     """What the study's results depend on, named as it is set: an unfinished study is
-    resumed only with all of it the same."""
-    starts_and_goals = [(name, s.start, s.goal) for name, s in study.scenarios.items()]
+    resumed only with all of it the same. Random queries are drawn again, the same ones
+    for the same world, grid, number and seed, so their starts and goals are checked too."""
+    starts_and_goals = [(name, s.start, s.goal) for name, s in cases.items()]
+    random_queries = "no" if config.random_queries is None else str(config.random_queries)
     return {
         "world": f"{study.world.name}, obstacles {world_digest(study.world)}",
         "--allow-unknown": str(config.allow_unknown),
-        "--cases": ",".join(study.scenarios),
+        "--random-queries": random_queries,
+        "--cases": ",".join(cases),
         "the cases' starts and goals": digest(starts_and_goals),
+        "the paper's cases": ",".join(c for c in cases if c in paper_cases) or "none",
+        "--seed": str(config.seed),
         "--planners": ",".join(config.planners),
         "--runs": str(config.runs),
         "--time-limit": repr(config.time_limit),
@@ -275,43 +260,78 @@ def _missing(
 
 
 def _resolve(config: StudyConfig) -> _Study:
-    """Load the world and its scenarios and check every option against them."""
+    """Load the world and check the options that do not depend on its scenarios."""
     world = load_world(config.world, allow_unknown=config.allow_unknown)
     robot = load_robot()
-    scenario_file = config.scenarios or scenarios_beside(world.source)
-    known = load_scenarios(scenario_file)
     is_lab = world.source is not None and world.source.resolve() == default_world_file().resolve()
-    cases = config.cases
-    if cases is None:
-        cases = DEFAULT_CASES if is_lab and config.scenarios is None else tuple(known)
-        if len(cases) > MAX_DEFAULT_CASES:
-            raise GridplanInputError(
-                f"scenario file {scenario_file} has {len(cases)} scenarios; choose at most "
-                f"{MAX_DEFAULT_CASES} with --cases (e.g. --cases {','.join(list(known)[:3])})"
-            )
-    _check_names("case", cases, list(known))
     _check_names("planner", config.planners, list(PLANNER_FACTORIES))
     if not (isinstance(config.runs, int) and config.runs >= 1):
         raise GridplanInputError(f"runs must be a whole number >= 1, got {config.runs!r}")
     positive_number(config.time_limit, "time limit (s)")
+    seed(config.seed)
     name = config.name if config.name is not None else world.name
     if not name or "/" in name or name.startswith("."):
         raise GridplanInputError(f"study name {name!r} must be a plain folder name")
     resolution = config.resolution if config.resolution is not None else default_resolution(world)
     GridSpec.from_bounds(world.bounds[0], world.bounds[1], resolution)
-    return _Study(
-        name=name,
-        world=world,
-        robot=robot,
-        scenarios={case: known[case] for case in cases},
-        resolution=resolution,
-        paper_grid=is_lab,
-    )
+    return _Study(name=name, world=world, robot=robot, resolution=resolution, lab=is_lab)
+
+
+def _cases(config: StudyConfig, study: _Study) -> tuple[dict[str, Scenario], set[str]]:
+    """The study's cases in its order, and which of them are the paper's own."""
+    from ..queries import random_scenarios
+
+    if config.random_queries is not None:
+        for option, given in (("--scenarios", config.scenarios), ("--cases", config.cases)):
+            if given is not None:
+                raise GridplanInputError(
+                    f"{option} and --random-queries both choose the cases; give one of them"
+                )
+        drawn = random_scenarios(
+            study.world, study.robot, study.resolution, config.random_queries, config.seed
+        )
+        return drawn, set()
+    scenario_file = config.scenarios or own_scenarios(study.world.source)
+    if scenario_file is None and study.lab:
+        scenario_file = default_scenarios_file()
+    if scenario_file is None:
+        raise GridplanInputError(
+            f"world {study.world.source} has no scenario file beside it (scenarios.yaml, or "
+            "X.map.scen beside X.map); name one with --scenarios FILE, or draw queries with "
+            "--random-queries N [--seed S]"
+        )
+    known = load_scenarios(scenario_file)
+    shipped = Path(scenario_file).resolve() == default_scenarios_file().resolve()
+    cases = config.cases
+    if cases is None:
+        cases = DEFAULT_CASES if study.lab and shipped else tuple(known)
+        if len(cases) > MAX_DEFAULT_CASES:
+            raise GridplanInputError(
+                f"scenario file {scenario_file} has {len(cases)} scenarios; choose at most "
+                f"{MAX_DEFAULT_CASES} with --cases (e.g. --cases {','.join(list(known)[:3])}), "
+                "or draw queries with --random-queries N"
+            )
+    _check_names("case", cases, list(known))
+    paper = {case for case in cases if study.lab and shipped and case in DEFAULT_CASES}
+    return {case: known[case] for case in cases}, paper
+
+
+def _scenarios_note(config: StudyConfig, study: _Study) -> str:
+    """Where the cases of ``scenarios.yaml`` came from, for its first comment line."""
+    if config.random_queries is not None:
+        return (
+            f"{config.random_queries} queries drawn at random on {study.world.name} "
+            f"(--random-queries {config.random_queries} --seed {config.seed}, on the "
+            f"{study.resolution:g} m grid)"
+        )
+    return f"the cases of the study {study.name}"
 
 
 # A worker resolves a study once for all the tasks of it that it runs (the lab's mesh
 # takes seconds to load).
 _resolved = functools.lru_cache(maxsize=1)(_resolve)
+# The cases that ran, written into the study folder: the study can be run again from it.
+SCENARIOS_FILE = "scenarios.yaml"
 
 
 def _check_names(kind: str, given: tuple[str, ...], known: list[str]) -> None:
@@ -328,15 +348,18 @@ def _check_names(kind: str, given: tuple[str, ...], known: list[str]) -> None:
         raise GridplanInputError(f"{kind}s listed twice: {', '.join(repeated)}")
 
 
-def _experiments(config: StudyConfig, study: _Study) -> list[Experiment]:
+def _experiments(
+    config: StudyConfig, study: _Study, cases: dict[str, Scenario], paper_cases: set[str]
+) -> list[Experiment]:
     """The study's experiments, in the order of its cases."""
     paper_planners = tuple(p for p in config.planners if p in PAPER_PLANNERS)
     paper_grid = paper_resolution(study.robot)
     experiments = []
-    for case in study.scenarios:
-        experiments.append(Experiment(case, config.planners, study.resolution, False))
-        if paper_planners and study.paper_grid:
-            experiments.append(Experiment(case, paper_planners, paper_grid, True))
+    for name, case in cases.items():
+        paper = name in paper_cases
+        experiments.append(Experiment(case, config.planners, study.resolution, False, paper))
+        if paper_planners and study.lab:
+            experiments.append(Experiment(case, paper_planners, paper_grid, True, paper))
     return experiments
 
 
@@ -386,7 +409,7 @@ def _saved(
         log.write_text(merge_logs([part.log for part in own]))
         logs.append(log)
         if not experiment.paper_grid:
-            recorders[experiment.case] = merged_recorder([part.recorder for part in own])
+            recorders[experiment.case.name] = merged_recorder([part.recorder for part in own])
     return logs, recorders
 
 
@@ -404,8 +427,10 @@ def _absolute(path: Path | None) -> Path | None:
 
 
 def run_experiment_task(config: StudyConfig, experiment: Experiment) -> Part:
-    """``experiment`` run where only the study's description is at hand (a Dask worker)."""
+    """``experiment`` run where only the study's description is at hand (a Dask worker).
+    OMPL's random numbers are seeded first, so the task draws the same wherever it runs."""
     study = _resolved(config)
+    seed_ompl(config.seed)
     executed = _executed_run(study) if config.simulate else None
     return _run_experiment(config, study, experiment, None, None, executed)
 
@@ -422,13 +447,15 @@ def _run_experiment(
     after_run: PlannerEvent | None,
     executed: ExecutedRun | None,
 ) -> Part:
-    scenario = study.scenarios[experiment.case]
-    ss = make_setup(scenario=scenario, world=study.world, robot=study.robot)
+    ss = make_setup(scenario=experiment.case, world=study.world, robot=study.robot)
     benchmark = ot.Benchmark(ss, f"{study.name} {experiment.name}")
     # Experiment parameters become columns of Planner Arena's "experiments" table.
-    benchmark.addExperimentParameter("scenario", "VARCHAR(64)", experiment.case)
+    benchmark.addExperimentParameter("scenario", "VARCHAR(64)", experiment.case.name)
     benchmark.addExperimentParameter("grid_resolution", "REAL", repr(experiment.resolution))
     benchmark.addExperimentParameter("paper_grid", "INTEGER", str(int(experiment.paper_grid)))
+    benchmark.addExperimentParameter("paper_case", "INTEGER", str(int(experiment.paper_case)))
+    # OMPL's own "seed" column is the first seed of the process, not the one set last.
+    benchmark.addExperimentParameter("study_seed", "INTEGER", str(config.seed))
     si = ss.getSpaceInformation()
     for name in experiment.planners:
         benchmark.addPlanner(make_planner(name, si, experiment.resolution))

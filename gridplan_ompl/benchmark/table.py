@@ -1,7 +1,9 @@
 """table1.md: the paper's Table I on the study's grid and on the paper's, every planner's
 figures, and the differences from the paper, each sentence made from what was run.
 
-Every number comes from the study's database, so the table can be re-derived from it.
+The paper's numbers appear for the paper's own cases only (the lab's, from its shipped
+scenario file); a study of other cases gets Table I's measures without them. Every
+number comes from the study's database, so the table can be re-derived from it.
 """
 
 from __future__ import annotations
@@ -43,18 +45,20 @@ def write_table(database: Path, path: Path) -> Path:
     groups = read_runs(database)
     main = [g for g in groups if not g.paper_grid]
     paper_grid = [g for g in groups if g.paper_grid]
+    paper = any(g.paper_case for g in main)
     lines = _header(settings, main, paper_grid)
     if any(g.planner in GRID_PLANNERS for g in main):
+        grid = f"on the study's grid ({_resolution(main)})"
         lines += [
             "",
-            f"## Table I on the study's grid ({_resolution(main)}): ours / the paper's",
+            f"## Table I {grid}: ours / the paper's" if paper else f"## Table I's measures {grid}",
             "",
             "Medians over the runs (a grid planner expands the same nodes in every run): "
             "*# of nodes* is the number of expanded nodes; over solved runs, *path to goal* "
             "is the moves in the path (a jump is one move) and *cost* the grid cost in the "
             "paper's units (10 orthogonal, 14 diagonal).",
             "",
-            *_table_one(main),
+            *(_table_one(main) if paper else _measures_rows(main)),
         ]
     if paper_grid:
         lines += [
@@ -64,12 +68,23 @@ def write_table(database: Path, path: Path) -> Path:
             f"{PAPER_GRID_DERIVATION} That is {_resolution(paper_grid)}. The same medians:",
             "",
             *_table_one(paper_grid),
-            *_cost_check(main),
+            *_cost_check([g for g in main if g.paper_case]),
         ]
     lines += ["", "## Every planner", "", *_every_planner(main)]
-    lines += ["", "## Differences from the paper", "", *_differences(main, paper_grid)]
+    if paper:
+        lines += ["", "## Differences from the paper", "", *_differences(main, paper_grid)]
+    else:
+        unsolved = [
+            note for case in _cases(main) for note in _unsolved_note(case, _in_case(main, case))
+        ]
+        if unsolved:
+            lines += ["", "## Unsolved cases", "", *unsolved]
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _in_case(groups: list[PlannerRuns], case: str) -> list[PlannerRuns]:
+    return [g for g in groups if g.case == case]
 
 
 def _resolution(groups: list[PlannerRuns]) -> str:
@@ -88,7 +103,7 @@ def _header(
         f"# Study `{settings.name}`",
         "",
         f"{count(settings.runs, 'run')} per planner and case, {settings.time_limit:g} s per "
-        f"run: {', '.join(planners)} on {', '.join(_cases(main))}.",
+        f"run, seed {settings.seed}: {', '.join(planners)} on {', '.join(_cases(main))}.",
     ]
     if paper_grid:
         lines[-1] += (
@@ -98,7 +113,20 @@ def _header(
     return lines
 
 
+def _measures(runs: PlannerRuns | None) -> tuple[float, float, float]:
+    """Table I's three medians of one planner in one case (NaN where it did not run)."""
+    if runs is None:
+        return (float("nan"),) * 3
+    return (
+        float(np.median(runs.values["expanded"])),
+        runs.median_of_solved("path_steps"),
+        runs.median_of_solved("grid_cost"),
+    )
+
+
 def _table_one(groups: list[PlannerRuns]) -> list[str]:
+    """Table I as the paper lays it out, a row per planner and three columns per case,
+    each cell ours and the paper's after a /."""
     by_key = {(g.case, g.planner): g for g in groups}
     cases = _cases(groups)
     lines = [
@@ -112,27 +140,33 @@ def _table_one(groups: list[PlannerRuns]) -> list[str]:
             continue
         cells = []
         for case in cases:
-            runs = by_key.get((case, planner))
             paper = PAPER_TABLE_ONE.get(planner, {}).get(case, NOT_IN_PAPER)
-            ours = (
-                (float("nan"),) * 3
-                if runs is None
-                else (
-                    float(np.median(runs.values["expanded"])),
-                    runs.median_of_solved("path_steps"),
-                    runs.median_of_solved("grid_cost"),
-                )
-            )
             cells += [
                 f"{number(value)} / {'n/a' if published is None else published}"
-                for value, published in zip(ours, paper, strict=True)
+                for value, published in zip(
+                    _measures(by_key.get((case, planner))), paper, strict=True
+                )
             ]
         label = (
             f"{PAPER_NAMES[planner]} ({planner})"
             if planner in PAPER_NAMES
-            else (f"{planner} (not in the paper)")
+            else f"{planner} (not in the paper)"
         )
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _measures_rows(groups: list[PlannerRuns]) -> list[str]:
+    """Table I's measures of cases that are not the paper's: a row per case and grid
+    planner (any number of cases stays readable)."""
+    lines = [
+        "| case | planner | # of nodes | path to goal | cost |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for runs in groups:
+        if runs.planner in GRID_PLANNERS:
+            cells = " | ".join(number(value) for value in _measures(runs))
+            lines.append(f"| {runs.case} | {runs.planner} | {cells} |")
     return lines
 
 
@@ -229,13 +263,16 @@ def _differences(main: list[PlannerRuns], paper_grid: list[PlannerRuns]) -> list
         "either grid; the ratios between its planners compare better."
     ]
     for case in _cases(main):
-        notes += _unsolved_note(case, [g for g in main if g.case == case])
-        notes += _expansion_note(case, main, paper_grid)
-        notes += _cost_note(case, main, paper_grid)
+        notes += _unsolved_note(case, _in_case(main, case))
+        if any(g.paper_case for g in _in_case(main, case)):
+            notes += _expansion_note(case, main, paper_grid)
+            notes += _cost_note(case, main, paper_grid)
     return notes
 
 
 def _unsolved_note(case: str, in_case: list[PlannerRuns]) -> list[str]:
+    """A note on a case no planner solved, with what the paper's planners did in it if it
+    is one of the paper's cases."""
     if any(g.solved().any() for g in in_case):
         return []
     by_status: dict[str, list[str]] = {}
@@ -244,7 +281,7 @@ def _unsolved_note(case: str, in_case: list[PlannerRuns]) -> list[str]:
         by_status.setdefault(status.lower(), []).append(g.planner)
     said = "; ".join(f"{', '.join(names)}: {status}" for status, names in by_status.items())
     note = f"- {case}: no planner found a path ({said})."
-    ran = {g.planner for g in in_case}
+    ran = {g.planner for g in in_case if g.paper_case}
     paper = {
         planner: PAPER_TABLE_ONE[planner][case][0]
         for planner in PAPER_PLANNERS

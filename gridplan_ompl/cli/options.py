@@ -1,5 +1,9 @@
-"""Options several commands share (the world, its scenarios, the planner, a Dask cluster)
-and writing a figure all or nothing."""
+"""Options several commands share (the world, its scenarios, the planner, a Dask cluster,
+the seed, where output goes, the ROS bag to write) and writing a figure all or nothing.
+
+Building the parser imports nothing heavy (numpy, OMPL, matplotlib): ``--help`` answers
+at once. What the options need to be acted on is imported where they are.
+"""
 
 from __future__ import annotations
 
@@ -7,19 +11,21 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..bag_writer import STORAGES, BagRun, write_bag
-from ..benchmark.planners import PLANNER_FACTORIES
-from ..checks import Point, point
-from ..cluster import ALLOWED_FAILURES, Cluster
+from ..benchmark.config import PLANNER_NAMES
+from ..checks import DEFAULT_SEED, Point, point
+from ..constants import ALLOWED_FAILURES, BAG_STORAGES
 from ..errors import GridplanInputError
-from ..staging import staged_file, staged_folder
-from ..world import OccupancyWorld, World, load_scenarios, load_world, own_scenarios
-from ..world.ros_bag import require_rosbags
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from ..bag_writer import BagRun
+    from ..cluster import Cluster
+    from ..world import World
+
 FIGURE_DPI = 120
+# The picture formats a figure is written in, named by --out's suffix.
+FIGURE_FORMATS = ("png", "svg", "pdf")
 WORLD_HELP = (
     "world file: a triangle mesh (.stl, .obj, .ply, ...), a ROS map_server map (.yaml "
     "beside its image), a MovingAI map (.map; x = column, y = row from the top-left "
@@ -27,6 +33,16 @@ WORLD_HELP = (
     "last OccupancyGrid on --map-topic); default: the shipped ACE lab"
 )
 BAG_FIX = "choose another --bag or pass --force"
+
+
+def add_name_option(parser: argparse.ArgumentParser, named: str) -> None:
+    """``--name``: the world's name in what the command writes."""
+    parser.add_argument(
+        "--name",
+        default=None,
+        help=f"the world's name for {named} (default: the world file's stem, or its "
+        "folder's name when the stem is map, world or scene)",
+    )
 
 
 def add_world_options(parser: argparse.ArgumentParser, scenarios_help: str) -> None:
@@ -66,8 +82,8 @@ def add_bag_options(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--bag-storage",
-        choices=STORAGES,
-        default=STORAGES[0],
+        choices=BAG_STORAGES,
+        default=BAG_STORAGES[0],
         help="the bag's storage format (default: %(default)s)",
     )
     parser.add_argument(
@@ -82,6 +98,8 @@ def check_bag_option(args: argparse.Namespace) -> None:
     (without ``--force``) or inside ``--out``."""
     if args.bag is None:
         return
+    from ..world.ros_bag import require_rosbags
+
     require_rosbags("--bag")
     if args.bag.exists() and not args.force:
         raise GridplanInputError(f"folder {args.bag} already exists; {BAG_FIX}")
@@ -95,6 +113,9 @@ def write_bag_option(args: argparse.Namespace, run: BagRun) -> None:
     """Write the ``--bag`` folder all or nothing (nothing without ``--bag``) and say so."""
     if args.bag is None:
         return
+    from ..bag_writer import write_bag
+    from ..staging import staged_folder
+
     with staged_folder(args.bag, args.force, BAG_FIX) as staging:
         counts = write_bag(
             staging, args.bag.name, run, storage=args.bag_storage, stamped=args.cmd_vel_stamped
@@ -103,12 +124,24 @@ def write_bag_option(args: argparse.Namespace, run: BagRun) -> None:
     print(f"bag         {args.bag} ({args.bag_storage}): {topics}")
 
 
+def add_seed_option(parser: argparse.ArgumentParser, draws: str) -> None:
+    """``--seed S``: the seed of ``draws``."""
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=DEFAULT_SEED,
+        metavar="S",
+        help=f"seed (1 to 2^32 - 1) of {draws}; the same command with the same seed writes "
+        "the same results (default: %(default)s)",
+    )
+
+
 def add_planner_option(parser: argparse.ArgumentParser, default: str) -> None:
     parser.add_argument(
         "--planner",
         default=default,
         metavar="NAME",
-        help=f"one of {', '.join(PLANNER_FACTORIES)} (default: %(default)s)",
+        help=f"one of {', '.join(PLANNER_NAMES)} (default: %(default)s)",
     )
 
 
@@ -136,25 +169,39 @@ def cluster_option(args: argparse.Namespace) -> Cluster | None:
     """The cluster ``--workers`` or ``--scheduler`` names; None: run in this process."""
     if args.workers is None and args.scheduler is None:
         return None
+    from ..cluster import Cluster
+
     return Cluster(workers=args.workers, scheduler=args.scheduler)
 
 
 def load_world_option(args: argparse.Namespace) -> World:
-    """The world named by ``--world`` (the lab when absent)."""
-    return load_world(args.world, allow_unknown=args.allow_unknown, map_topic=args.map_topic)
+    """The world named by ``--world`` (the lab when absent; a ROS bag's map on
+    ``--map-topic``), named ``--name`` if given."""
+    from ..world import load_world
+
+    world = load_world(args.world, allow_unknown=args.allow_unknown, map_topic=args.map_topic)
+    name = getattr(args, "name", None)
+    if name is not None:
+        if not name.strip() or "/" in name:
+            raise GridplanInputError(f"--name {name!r} must be a plain name (no /)")
+        world.name = name
+    return world
 
 
 def scenario_file(args: argparse.Namespace, world: World) -> Path | None:
     """``--scenarios``, else the scenario file beside the world file, else None."""
+    from ..world import own_scenarios
+
     return args.scenarios if args.scenarios is not None else own_scenarios(world.source)
 
 
 def describe_world(world: World) -> str:
     """One line about the world: a map's own description, else a mesh's floor."""
+    from ..world import OccupancyWorld, floor_text
+
     if isinstance(world, OccupancyWorld):
         return world.describe()
-    (x0, y0), (x1, y1) = world.bounds
-    return f"mesh {world.name!r}: floor x in [{x0:g}, {x1:g}], y in [{y0:g}, {y1:g}] m"
+    return f"mesh {world.name!r}: floor {floor_text(world)}"
 
 
 def parse_point(text: str | None, what: str) -> Point | None:
@@ -164,10 +211,41 @@ def parse_point(text: str | None, what: str) -> Point | None:
     return point(text.split(","), f"{what} (give X,Y, e.g. 1.5,2)")
 
 
+def figure_path(out: Path | None, name: str, default_folder: Path) -> Path:
+    """The file a figure goes to: ``--out`` if it names a file of one of FIGURE_FORMATS,
+    ``<out>/<name>.png`` if it names a folder (one that exists, or a path without a
+    suffix), ``<default_folder>/<name>.png`` without ``--out``. Any other suffix is
+    refused by name."""
+    if out is None:
+        return default_folder / f"{name}.png"
+    if out.is_dir() or not out.suffix:
+        return out / f"{name}.png"
+    if out.suffix.lower().lstrip(".") not in FIGURE_FORMATS:
+        raise GridplanInputError(
+            f"--out {out}: a figure is written as {', '.join(f'.{f}' for f in FIGURE_FORMATS)}"
+            f", not {out.suffix}; give a file with one of these, or a folder"
+        )
+    return out
+
+
+def output_folder(out: Path, writes: str) -> Path:
+    """``--out`` of a command that writes a folder (``writes`` says what it holds): a
+    path that names a picture file is refused, since the folder would be named so."""
+    if out.suffix.lower().lstrip(".") in FIGURE_FORMATS:
+        raise GridplanInputError(
+            f"--out {out} names a {out.suffix} file, but this command writes a folder "
+            f"({writes}); give a folder, e.g. --out {out.with_suffix('')}"
+        )
+    return out
+
+
 def save_figure(figure: Figure, path: Path, dpi: int = FIGURE_DPI) -> None:
-    """Write a figure as PNG to ``path``, all or nothing."""
+    """Write a figure to ``path``, all or nothing, in the format its suffix names (one of
+    FIGURE_FORMATS)."""
+    from ..staging import staged_file
+
     with staged_file(path) as staging:
-        figure.savefig(staging, dpi=dpi, format="png")
+        figure.savefig(staging, dpi=dpi, format=path.suffix.lower().lstrip("."))
 
 
 def add_query_options(parser: argparse.ArgumentParser) -> None:
@@ -175,8 +253,8 @@ def add_query_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--start",
         metavar="X,Y",
-        help="start position in metres (cells on a MovingAI map); write --start=X,Y when X "
-        "is negative",
+        help="start position in metres (cells on a MovingAI map), e.g. --start 1.5,2 or "
+        "--start -1.5,-2",
     )
     parser.add_argument("--goal", metavar="X,Y", help="goal position, as --start")
     parser.add_argument(
@@ -189,6 +267,8 @@ def add_query_options(parser: argparse.ArgumentParser) -> None:
 
 def query_points(args: argparse.Namespace, world: World) -> tuple[Point, Point]:
     """Start and goal from --start/--goal, completed from --case's scenario."""
+    from ..world import load_scenarios
+
     start, goal = parse_point(args.start, "--start"), parse_point(args.goal, "--goal")
     if args.case is not None:
         path = scenario_file(args, world)
@@ -212,3 +292,23 @@ def query_points(args: argparse.Namespace, world: World) -> tuple[Point, Point]:
     if start is None or goal is None:
         raise GridplanInputError("give --start X,Y and --goal X,Y, or --case NAME")
     return start, goal
+
+
+# Options whose value is a point, which may start with a minus sign.
+POINT_OPTIONS = ("--start", "--goal")
+
+
+def joined_points(argv: list[str]) -> list[str]:
+    """``argv`` with ``--start -1.5,2`` written ``--start=-1.5,2``: argparse would read a
+    value that starts with a minus sign and is not a plain number as an option."""
+    joined: list[str] = []
+    k = 0
+    while k < len(argv):
+        word, value = argv[k], argv[k + 1] if k + 1 < len(argv) else ""
+        if word in POINT_OPTIONS and value[:1] == "-" and value[1:2] in (*"0123456789", "."):
+            joined.append(f"{word}={value}")
+            k += 2
+        else:
+            joined.append(word)
+            k += 1
+    return joined

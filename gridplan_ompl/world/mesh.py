@@ -16,6 +16,7 @@ from ..collision.triangles import TriangleMesh, bounds, plane_section
 from ..errors import GridplanInputError
 from ..grid.spec import GridSpec
 from ..robot import Robot
+from .names import world_name
 from .stl import StlError, read_stl
 
 if TYPE_CHECKING:
@@ -90,7 +91,9 @@ class MeshWorld:
 
         height = (robot.ground_clearance + robot.height) / 2
         segments = list(self.outlines(height))
-        ax.add_collection(LineCollection(segments, colors="0.35", linewidths=0.8))
+        ax.add_collection(
+            LineCollection(segments, colors="0.35", linewidths=0.8, label="obstacles at mid-height")
+        )
 
 
 def load_mesh_world(path: Path) -> MeshWorld:
@@ -107,7 +110,7 @@ def load_mesh_world(path: Path) -> MeshWorld:
             raise GridplanInputError(f"world mesh {path} could not be read: {err}") from None
     else:
         mesh = _trimesh_file(path)
-    return MeshWorld(mesh, name=path.stem, source=path)
+    return MeshWorld(mesh, name=world_name(path), source=path)
 
 
 def _trimesh_file(path: Path) -> trimesh.Trimesh:
@@ -116,7 +119,22 @@ def _trimesh_file(path: Path) -> trimesh.Trimesh:
     try:
         mesh = trimesh.load(path, force="mesh")
     except Exception as err:  # trimesh raises many types for unreadable files
-        raise GridplanInputError(f"world mesh {path} could not be read: {err}") from None
+        raise GridplanInputError(
+            f"world mesh {path} could not be read as {path.suffix.lstrip('.').upper()}: "
+            f"{_trimesh_fault(err)}"
+        ) from None
     if not isinstance(mesh, trimesh.Trimesh):
         raise GridplanInputError(f"world mesh {path} holds no triangles")
     return mesh
+
+
+def _trimesh_fault(err: Exception) -> str:
+    """What is wrong with a file trimesh failed to read, in words: its readers raise
+    whatever their parsing hit (an IndexError for a face whose vertex the file lacks, a
+    KeyError for a missing PLY property)."""
+    said = " ".join(str(err).split()) or type(err).__name__
+    if isinstance(err, IndexError):
+        return f"a face refers to a vertex the file does not have ({said})"
+    if isinstance(err, KeyError):
+        return f"it lacks the element or property {said} its format needs"
+    return said

@@ -56,13 +56,32 @@ def load_scenarios(path: str | Path | None = None) -> dict[str, Scenario]:
         raise GridplanInputError(f"scenario file {path} not found")
     try:
         data = yaml.safe_load(path.read_text())
+    except UnicodeDecodeError:
+        raise GridplanInputError(f"scenario file {path} is not a text file") from None
     except yaml.YAMLError as err:
-        raise GridplanInputError(f"scenario file {path} is not valid YAML: {err}") from None
+        said = " ".join(str(err).split())
+        raise GridplanInputError(f"scenario file {path} is not valid YAML: {said}") from None
     if not isinstance(data, dict) or not data:
         raise GridplanInputError(
             f"scenario file {path} must map scenario names to {{start, goal}} entries"
         )
     return {str(name): _scenario(path, str(name), entry) for name, entry in data.items()}
+
+
+def write_scenarios(scenarios: dict[str, Scenario], path: Path, note: str) -> Path:
+    """Write ``scenarios`` as a scenario file ``load_scenarios`` reads back to the same
+    points, after a comment line saying ``note``; returns ``path``."""
+    entries = {
+        name: {
+            "start": list(scenario.start),
+            "goal": list(scenario.goal),
+            **({"description": scenario.description} if scenario.description else {}),
+        }
+        for name, scenario in scenarios.items()
+    }
+    text = yaml.safe_dump(entries, sort_keys=False, default_flow_style=None)
+    path.write_text(f"# {note}\n{text}")
+    return path
 
 
 def _movingai_scenarios(path: Path) -> dict[str, Scenario]:

@@ -91,6 +91,19 @@ def load_world(
     )
 
 
+def first_off_floor(world: World, x: np.ndarray, y: np.ndarray) -> int | None:
+    """The index of the first point (x[k], y[k]) off the world's floor, None if none is."""
+    (x_low, y_low), (x_high, y_high) = world.bounds
+    outside = (x < x_low) | (x > x_high) | (y < y_low) | (y > y_high)
+    return int(np.argmax(outside)) if outside.any() else None
+
+
+def floor_text(world: World) -> str:
+    """The world's floor in words: ``x in [0, 14.5], y in [0, 9.1] m``."""
+    (x_low, y_low), (x_high, y_high) = world.bounds
+    return f"x in [{x_low:g}, {x_high:g}], y in [{y_low:g}, {y_high:g}] m"
+
+
 def default_resolution(world: World) -> float:
     """The grid planners' natural cell size on ``world``: a map's own cells, else 5 cm."""
     return world.resolution if isinstance(world, OccupancyWorld) else DEFAULT_RESOLUTION
