@@ -16,7 +16,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from gridplan_ompl import load_robot, load_world, make_setup, time_parameterize
-from gridplan_ompl.benchmark.planners import GRID_PLANNERS, PLANNER_FACTORIES
+from gridplan_ompl.planners.registry import grid_planners, make_planner
 from gridplan_ompl.simulation import build_model, planned_clearance, simulate_trajectory
 
 CASES = ("case2", "case3")
@@ -37,12 +37,12 @@ def main() -> None:
     )
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for case in CASES:
-        for name in GRID_PLANNERS:
+        for name in grid_planners():
             ss = make_setup(
                 scenario=case, world=world, robot=robot, safety_margin=args.safety_margin
             )
             si = ss.getSpaceInformation()
-            ss.setPlanner(PLANNER_FACTORIES[name](si, 0.05))
+            ss.setPlanner(make_planner(name, si, 0.05))
             ss.solve(5.0)
             path = ss.getSolutionPath()
             og.PathSimplifier(si).simplifyMax(path)

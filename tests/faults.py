@@ -29,8 +29,8 @@ def grid_a_star_named_crash(si, resolution: float):
 
 
 class PlannerOnWorkers(WorkerPlugin):
-    """A planner factory in PLANNER_FACTORIES on every worker, those that nannies start
-    later included, as a newer version of the package would have it."""
+    """A grid planner registered on every worker, those that nannies start later included,
+    as a newer version of the package would have it."""
 
     name = "planner-on-workers"
 
@@ -38,11 +38,11 @@ class PlannerOnWorkers(WorkerPlugin):
         self.planner, self.factory = planner, factory
 
     def setup(self, worker) -> None:
-        from gridplan_ompl.benchmark import PLANNER_FACTORIES
+        from gridplan_ompl.planners.registry import PlannerEntry, register
 
-        PLANNER_FACTORIES[self.planner] = self.factory
+        register(PlannerEntry(self.planner, self.factory, grid=True))
 
     def teardown(self, worker) -> None:
-        from gridplan_ompl.benchmark import PLANNER_FACTORIES
+        from gridplan_ompl.planners.registry import unregister
 
-        PLANNER_FACTORIES.pop(self.planner, None)
+        unregister(self.planner)

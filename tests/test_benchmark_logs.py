@@ -14,7 +14,7 @@ from ompl import tools as ot
 from gridplan_ompl import load_world, make_setup
 from gridplan_ompl.benchmark import run_benchmark
 from gridplan_ompl.benchmark.logs import merge_logs, with_status_names
-from gridplan_ompl.benchmark.planners import make_planner
+from gridplan_ompl.planners.registry import make_planner
 from gridplan_ompl.world import OccupancyWorld, load_movingai_queries
 from gridplan_ompl.world.occupancy import OCCUPIED
 

@@ -116,10 +116,12 @@ def test_help_imports_nothing_but_the_standard_library_and_the_cli(command, tmp_
     }
     assert outside == {"gridplan_ompl"}, outside
     ours = {name for name in modules if name.startswith("gridplan_ompl.")}
-    assert ours <= {"gridplan_ompl.errors", "gridplan_ompl.checks", "gridplan_ompl.constants"} | {
+    light = {"gridplan_ompl.errors", "gridplan_ompl.checks", "gridplan_ompl.constants"}
+    light |= {"gridplan_ompl.planners", "gridplan_ompl.planners.registry"}
+    assert ours <= light | {
         name for name in ours if name.startswith(("gridplan_ompl.cli", "gridplan_ompl.benchmark"))
     }
-    assert not {"gridplan_ompl.benchmark.study", "gridplan_ompl.benchmark.planners"} & ours
+    assert "gridplan_ompl.benchmark.study" not in ours
 
 
 def test_a_reader_that_goes_away_ends_the_command_quietly(tmp_path):

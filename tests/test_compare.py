@@ -19,12 +19,11 @@ from ompl import tools as ot
 from gridplan_ompl import GridplanInputError, make_setup
 from gridplan_ompl.benchmark import (
     DEFAULT_PLANNERS,
-    PLANNER_FACTORIES,
-    PLANNER_NAMES,
     StudyConfig,
     run_study,
 )
 from gridplan_ompl.benchmark import study as study_module
+from gridplan_ompl.planners.registry import make_planner, planner_names
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"
@@ -338,16 +337,15 @@ def test_bad_study_options_are_refused_before_anything_runs(tmp_path, change, me
     assert not (tmp_path / "out").exists()
 
 
-def test_the_names_the_command_line_offers_are_the_planners_a_study_makes():
-    # config.PLANNER_NAMES serves --help without loading the planners.
-    assert tuple(PLANNER_FACTORIES) == PLANNER_NAMES == DEFAULT_PLANNERS
+def test_a_study_compares_every_registered_planner_by_default():
+    assert planner_names() == DEFAULT_PLANNERS
 
 
 def test_every_planner_is_named_as_it_is_typed():
     ss = make_setup(scenario="case3")
     si = ss.getSpaceInformation()
-    for name, factory in PLANNER_FACTORIES.items():
-        planner = factory(si, 0.05)
+    for name in planner_names():
+        planner = make_planner(name, si, 0.05)
         ss.setPlanner(planner)
         ss.setup()  # OMPL may rename a planner as it sets it up
         assert planner.getName() == name

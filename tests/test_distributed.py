@@ -28,7 +28,7 @@ import numpy as np
 import psutil
 import pytest
 
-from gridplan_ompl.benchmark import PLANNER_FACTORIES, StudyConfig, run_study
+from gridplan_ompl.benchmark import StudyConfig, run_study
 from gridplan_ompl.benchmark.study import Experiment, run_experiment_task
 from gridplan_ompl.cli import main
 from gridplan_ompl.cluster import (
@@ -41,6 +41,7 @@ from gridplan_ompl.cluster import (
 )
 from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
 from gridplan_ompl.planners import ModifiedAStar
+from gridplan_ompl.planners.registry import PlannerEntry, register, unregister
 from gridplan_ompl.queries import CHUNK_QUERIES, solve_queries, solve_queries_on
 from gridplan_ompl.staging import unfinished_results
 from gridplan_ompl.world import load_movingai_map, load_movingai_queries, load_scenarios
@@ -215,15 +216,16 @@ def test_a_task_with_a_planner_the_worker_does_not_know_fails_in_one_line(client
 
 
 def test_a_study_whose_workers_lack_a_planner_reports_every_task_and_writes_nothing(
-    scheduler, tmp_path, monkeypatch
+    scheduler, tmp_path
 ):
     # Known to this process only, as a planner of a newer version of the package would be.
-    monkeypatch.setitem(
-        PLANNER_FACTORIES, "LocalAStar", lambda si, res: ModifiedAStar(si, resolution=res)
-    )
+    register(PlannerEntry("LocalAStar", ModifiedAStar, grid=True))
     config = _config(tmp_path, cases=("case3",), planners=("ModifiedAStar", "LocalAStar"))
-    with pytest.raises(GridplanTaskError) as raised:
-        run_study(config, show_progress=False, cluster=scheduler)
+    try:
+        with pytest.raises(GridplanTaskError) as raised:
+            run_study(config, show_progress=False, cluster=scheduler)
+    finally:
+        unregister("LocalAStar")
     # Each worker checks the study's planners: every task failed, and each is named.
     assert re.fullmatch(
         r"task 'case3 ModifiedAStar' failed: unknown planner\(s\) LocalAStar; known planners: "
@@ -256,12 +258,12 @@ def test_a_worker_killed_mid_task_costs_only_that_task(client, scheduler, serial
 
 
 def test_a_task_that_crashes_every_worker_is_reported_and_the_rest_kept(
-    client, scheduler, tmp_path, monkeypatch
+    client, scheduler, tmp_path
 ):
     crashes = tmp_path / "crashes"
     crashing = functools.partial(crash, crashes)
     # The study's names are checked here; the planner is made on the workers.
-    monkeypatch.setitem(PLANNER_FACTORIES, "Crash", crashing)
+    register(PlannerEntry("Crash", crashing, grid=True))
     config = _config(tmp_path, cases=("2",), planners=("JumpAStar", "Crash"), runs=1, **ARENA)
     client.register_plugin(PlannerOnWorkers("Crash", crashing))
     try:
@@ -269,10 +271,11 @@ def test_a_task_that_crashes_every_worker_is_reported_and_the_rest_kept(
             run_study(config, show_progress=False, cluster=scheduler)
         # The same study once Crash plans: only its task is missing.
         client.register_plugin(PlannerOnWorkers("Crash", grid_a_star_named_crash))
-        monkeypatch.setitem(PLANNER_FACTORIES, "Crash", grid_a_star_named_crash)
+        register(PlannerEntry("Crash", grid_a_star_named_crash, grid=True))
         resumed = run_study(replace(config, resume=True), show_progress=False, cluster=scheduler)
     finally:
         client.unregister_worker_plugin(PlannerOnWorkers.name)
+        unregister("Crash")
     attempts = ALLOWED_FAILURES + 1
     assert crashes.read_text().count("\n") == attempts  # each attempt's worker died
     staging = re.escape(str(tmp_path / ".small.partial"))

@@ -13,7 +13,7 @@ import json, sys
 import numba
 from ompl import base as ob, util as ou
 from gridplan_ompl import make_setup
-from gridplan_ompl.benchmark.planners import GRID_PLANNERS, PLANNER_FACTORIES
+from gridplan_ompl.planners.registry import grid_planners, make_planner
 
 ou.setLogLevel(ou.LOG_ERROR)
 
@@ -27,9 +27,9 @@ def compiled():
     return {d.py_func.__qualname__: len(d.signatures) for d in dispatchers.values()}
 
 report = {}
-for name in GRID_PLANNERS:
+for name in grid_planners():
     ss = make_setup(scenario="case3")
-    ss.setPlanner(PLANNER_FACTORIES[name](ss.getSpaceInformation(), 0.05))
+    ss.setPlanner(make_planner(name, ss.getSpaceInformation(), 0.05))
     ss.setup()
     before = compiled()
     status = ss.solve(ob.timedPlannerTerminationCondition(60.0))

@@ -7,16 +7,9 @@ loads on first use.
 from importlib import import_module
 from typing import TYPE_CHECKING, Any
 
-from .config import (
-    DEFAULT_CASES,
-    DEFAULT_PLANNERS,
-    MAX_DEFAULT_CASES,
-    PLANNER_NAMES,
-    StudyConfig,
-)
+from .config import DEFAULT_CASES, DEFAULT_PLANNERS, MAX_DEFAULT_CASES, StudyConfig
 
 if TYPE_CHECKING:
-    from .planners import PLANNER_FACTORIES
     from .recorder import run_benchmark
     from .study import run_study
 
@@ -24,14 +17,12 @@ __all__ = [
     "DEFAULT_CASES",
     "DEFAULT_PLANNERS",
     "MAX_DEFAULT_CASES",
-    "PLANNER_FACTORIES",
-    "PLANNER_NAMES",
     "StudyConfig",
     "run_benchmark",
     "run_study",
 ]
 
-_MODULES = {"PLANNER_FACTORIES": "planners", "run_benchmark": "recorder", "run_study": "study"}
+_MODULES = {"run_benchmark": "recorder", "run_study": "study"}
 
 
 def __getattr__(name: str) -> Any:

@@ -10,21 +10,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..checks import DEFAULT_SEED
+from ..planners.registry import planner_names
 
-# The planners a study can compare, ours and OMPL's, by the names every output shows
-# (``planners.PLANNER_FACTORIES`` makes each).
-PLANNER_NAMES = (
-    "GridAStar",
-    "ModifiedAStar",
-    "JumpAStar",
-    "JumpPointSearch",
-    "ThetaStar",
-    "RRTConnect",
-    "RRTstar",
-    "PRMstar",
-    "kBITstar",
-)
-DEFAULT_PLANNERS = PLANNER_NAMES
+# A study compares every registered planner unless told which (``planners/registry.py``:
+# ours and OMPL's, by the names every output shows).
+DEFAULT_PLANNERS = planner_names()
 # The lab's cases, the paper's three; another world's study takes every scenario of its
 # file, if there are at most MAX_DEFAULT_CASES of them.
 DEFAULT_CASES = ("case1", "case2", "case3")

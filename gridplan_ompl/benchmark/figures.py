@@ -13,9 +13,9 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from ..grid import GridSpec
+from ..planners.registry import colour, grid_planners
 from ..robot import Robot
 from ..world import Scenario, World, draw_floor_plan, view_box
-from .planners import GRID_PLANNERS
 from .recorder import RunRecorder
 from .results import read_runs
 
@@ -23,17 +23,6 @@ if TYPE_CHECKING:
     from matplotlib.artist import Artist
     from matplotlib.axes import Axes
 
-COLOURS = {
-    "GridAStar": "tab:orange",
-    "ModifiedAStar": "tab:blue",
-    "JumpAStar": "tab:red",
-    "JumpPointSearch": "tab:pink",
-    "ThetaStar": "tab:cyan",
-    "RRTConnect": "tab:green",
-    "RRTstar": "tab:purple",
-    "PRMstar": "tab:brown",
-    "kBITstar": "tab:olive",
-}
 # Panels side by side in the expanded-cells figure, as many as fit in ROW_WIDTH inches;
 # more planners wrap to a new row.
 PANELS_PER_ROW = 3
@@ -89,11 +78,11 @@ def paths_figure(scenario: Scenario, recorder: RunRecorder, world: World, robot:
     ax = figure.add_subplot()
     draw_floor_plan(ax, world, robot, shown)
     for name, path in recorder.grid_paths.items():
-        ax.plot(path[:, 0], path[:, 1], color=COLOURS.get(name), linewidth=1.6, label=name)
+        ax.plot(path[:, 0], path[:, 1], color=colour(name), linewidth=1.6, label=name)
     for name, path in recorder.paths.items():
         grid = name in recorder.grid_paths
         ax.plot(
-            path[:, 0], path[:, 1], color=COLOURS.get(name), linewidth=1.0,
+            path[:, 0], path[:, 1], color=colour(name), linewidth=1.0,
             linestyle=":" if grid else "-", label=f"{name} simplified" if grid else name,
         )  # fmt: skip
     if recorder.paths:
@@ -102,12 +91,12 @@ def paths_figure(scenario: Scenario, recorder: RunRecorder, world: World, robot:
         circles = [Circle(p, robot.radius) for p in footprints(path, FOOTPRINT_SPACING)]
         ax.add_collection(
             PatchCollection(
-                circles, facecolor="none", edgecolor=COLOURS.get(name), linewidth=0.6,
+                circles, facecolor="none", edgecolor=colour(name), linewidth=0.6,
                 alpha=0.8, label=f"robot footprint along {name}'s path",
             )
         )  # fmt: skip
     for name in _unsolved(recorder):
-        ax.plot([], [], color=COLOURS.get(name), linestyle="--", label=f"{name}: "
+        ax.plot([], [], color=colour(name), linestyle="--", label=f"{name}: "
                 f"{_no_solution(recorder, name)}")  # fmt: skip
     _mark_query(ax, scenario)
     ax.set_title(f"{case}: first solution of each planner")
@@ -121,7 +110,7 @@ def expanded_figure(
     """The cells each grid planner that ran expanded, one panel each, with its path (or
     how many runs found none)."""
     case = scenario.name
-    names = [n for n in GRID_PLANNERS if n in recorder.runs]
+    names = [n for n in grid_planners() if n in recorder.runs]
     cells = {n: recorder.expanded_cells.get(n, np.zeros((0, 2))) for n in names}
     paths = [recorder.grid_paths[n] for n in names if n in recorder.grid_paths]
     shown = np.vstack([*cells.values(), *paths, _query(scenario)])
@@ -133,7 +122,7 @@ def expanded_figure(
     for k, name in enumerate(names):
         ax = figure.add_subplot(rows, columns, k + 1)
         draw_floor_plan(ax, world, robot, shown)
-        _draw_cells(ax, spec, cells[name], COLOURS[name])
+        _draw_cells(ax, spec, cells[name], colour(name))
         title = f"{case}, {name}: {len(cells[name])} expanded cells"
         if name in recorder.grid_paths:
             path = recorder.grid_paths[name]

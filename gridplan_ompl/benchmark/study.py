@@ -37,6 +37,7 @@ from ..checks import positive_number, seed
 from ..cluster import Cluster, Task
 from ..errors import GridplanInputError
 from ..grid import GridSpec
+from ..planners.registry import make_planner, planner_names
 from ..problem import make_setup, seed_ompl
 from ..resources import default_scenarios_file, default_world_file
 from ..robot import Robot, load_robot
@@ -63,7 +64,6 @@ from .figures import write_figures
 from .interrupts import DeferredInterrupt
 from .logs import merge_logs
 from .paper import PAPER_PLANNERS, paper_resolution
-from .planners import PLANNER_FACTORIES, make_planner
 from .recorder import ExecutedRun, PlannerEvent, RunRecorder, merged_recorder, run_benchmark
 from .table import write_table
 
@@ -264,7 +264,7 @@ def _resolve(config: StudyConfig) -> _Study:
     world = load_world(config.world, allow_unknown=config.allow_unknown)
     robot = load_robot()
     is_lab = world.source is not None and world.source.resolve() == default_world_file().resolve()
-    _check_names("planner", config.planners, list(PLANNER_FACTORIES))
+    _check_names("planner", config.planners, list(planner_names()))
     if not (isinstance(config.runs, int) and config.runs >= 1):
         raise GridplanInputError(f"runs must be a whole number >= 1, got {config.runs!r}")
     positive_number(config.time_limit, "time limit (s)")

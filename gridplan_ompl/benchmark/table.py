@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..planners.registry import grid_planners
 from .paper import (
     PAPER_GRID_DERIVATION,
     PAPER_NAMES,
@@ -20,7 +21,6 @@ from .paper import (
     PAPER_TABLE_ONE,
     cells_in_paper_cost,
 )
-from .planners import GRID_PLANNERS
 from .results import PlannerRuns, StudySettings, read_runs, read_settings
 
 NOT_IN_PAPER = (None, None, None)
@@ -47,7 +47,7 @@ def write_table(database: Path, path: Path) -> Path:
     paper_grid = [g for g in groups if g.paper_grid]
     paper = any(g.paper_case for g in main)
     lines = _header(settings, main, paper_grid)
-    if any(g.planner in GRID_PLANNERS for g in main):
+    if any(g.planner in grid_planners() for g in main):
         grid = f"on the study's grid ({_resolution(main)})"
         lines += [
             "",
@@ -88,7 +88,7 @@ def _in_case(groups: list[PlannerRuns], case: str) -> list[PlannerRuns]:
 
 
 def _resolution(groups: list[PlannerRuns]) -> str:
-    return f"{next(g.resolution for g in groups if g.planner in GRID_PLANNERS):g} m"
+    return f"{next(g.resolution for g in groups if g.planner in grid_planners()):g} m"
 
 
 def _cases(groups: list[PlannerRuns]) -> list[str]:
@@ -135,7 +135,7 @@ def _table_one(groups: list[PlannerRuns]) -> list[str]:
         + " |",
         "| --- |" + " --- | --- | --- |" * len(cases),
     ]
-    for planner in GRID_PLANNERS:
+    for planner in grid_planners():
         if not any(p == planner for _, p in by_key):
             continue
         cells = []
@@ -164,7 +164,7 @@ def _measures_rows(groups: list[PlannerRuns]) -> list[str]:
         "| --- | --- | --- | --- | --- |",
     ]
     for runs in groups:
-        if runs.planner in GRID_PLANNERS:
+        if runs.planner in grid_planners():
             cells = " | ".join(number(value) for value in _measures(runs))
             lines.append(f"| {runs.case} | {runs.planner} | {cells} |")
     return lines
@@ -238,7 +238,7 @@ def _every_planner(main: list[PlannerRuns]) -> list[str]:
 
 
 def _time_note(main: list[PlannerRuns]) -> list[str]:
-    grid = [g for g in main if g.planner in GRID_PLANNERS]
+    grid = [g for g in main if g.planner in grid_planners()]
     if not grid:
         return []
     runs = [(g, k) for g in grid for k in range(len(g.values["time"]))]

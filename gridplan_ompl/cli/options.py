@@ -11,10 +11,10 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..benchmark.config import PLANNER_NAMES
 from ..checks import DEFAULT_SEED, Point, point
 from ..constants import ALLOWED_FAILURES, BAG_STORAGES
 from ..errors import GridplanInputError
+from ..planners.registry import planner_names
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -141,7 +141,7 @@ def add_planner_option(parser: argparse.ArgumentParser, default: str) -> None:
         "--planner",
         default=default,
         metavar="NAME",
-        help=f"one of {', '.join(PLANNER_NAMES)} (default: %(default)s)",
+        help=f"one of {', '.join(planner_names())} (default: %(default)s)",
     )
 
 

@@ -22,15 +22,13 @@ class PlannerEntry:
     """A planner by name. ``planner`` is its class, or ``"module:Class"``; a ``grid``
     planner is one of ours (a GridPlanner: a resolution, search statistics, expanded
     cells), the others take only the space information. ``weighted`` says it takes a
-    heuristic ``weight``; ``colour`` draws it in figures; ``paper`` marks the paper's
-    three."""
+    heuristic ``weight``; ``colour`` draws it in figures."""
 
     name: str
     planner: str | Callable[..., Any]
     grid: bool = False
     weighted: bool = False
     colour: str = "tab:gray"
-    paper: bool = False
 
     def planner_class(self) -> Callable[..., Any]:
         if callable(self.planner):
@@ -63,6 +61,11 @@ def register(entry: PlannerEntry) -> PlannerEntry:
     return entry
 
 
+def unregister(name: str) -> None:
+    """Forget the planner ``name`` (a planner a plugin or a test registered)."""
+    _ENTRIES.pop(name, None)
+
+
 def planner_names() -> tuple[str, ...]:
     """Every planner's name, in the order registered (ours first, then OMPL's)."""
     return tuple(_ENTRIES)
@@ -70,10 +73,6 @@ def planner_names() -> tuple[str, ...]:
 
 def grid_planners() -> tuple[str, ...]:
     return tuple(name for name, entry in _ENTRIES.items() if entry.grid)
-
-
-def paper_planners() -> tuple[str, ...]:
-    return tuple(name for name, entry in _ENTRIES.items() if entry.paper)
 
 
 def weighted_planners() -> tuple[str, ...]:
@@ -102,11 +101,9 @@ def colour(name: str) -> str:
 # have always drawn them in.
 _OURS = "gridplan_ompl.planners"
 for _entry in (
-    PlannerEntry("GridAStar", f"{_OURS}.grid_astar:GridAStar", True, True, "tab:orange", True),
-    PlannerEntry(
-        "ModifiedAStar", f"{_OURS}.modified_astar:ModifiedAStar", True, True, "tab:blue", True
-    ),
-    PlannerEntry("JumpAStar", f"{_OURS}.jump_astar:JumpAStar", True, True, "tab:red", True),
+    PlannerEntry("GridAStar", f"{_OURS}.grid_astar:GridAStar", True, True, "tab:orange"),
+    PlannerEntry("ModifiedAStar", f"{_OURS}.modified_astar:ModifiedAStar", True, True, "tab:blue"),
+    PlannerEntry("JumpAStar", f"{_OURS}.jump_astar:JumpAStar", True, True, "tab:red"),
     PlannerEntry(
         "JumpPointSearch", f"{_OURS}.jump_point_search:JumpPointSearch", True, True, "tab:pink"
     ),
