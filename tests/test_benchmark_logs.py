@@ -117,3 +117,27 @@ def test_every_status_is_named_in_the_log_and_its_database(tmp_path):
             "AND enums.value = runs.status"
         ).fetchone()
     assert status == "Infeasible"
+
+
+@pytest.fixture
+def spaced_process_name():
+    """This process named with a space, as setproctitle (pytest-xdist's workers, for one)
+    or a script file's name can make it; its own name back afterwards."""
+    comm = Path("/proc/self/comm")
+    own = comm.read_text().rstrip("\n")
+    comm.write_text("gridplan study")
+    yield
+    comm.write_text(own)
+
+
+def test_runs_are_not_stopped_by_a_memory_limit_that_ompl_misreads(spaced_process_name, tmp_path):
+    """OMPL splits /proc/self/stat on spaces to read the process's memory use: with a space
+    in the name it reads another field, and every run stops at once as if out of memory.
+    run_benchmark names the process without spaces while it runs, and the runs plan under
+    the limit asked for; the name is back afterwards."""
+    text = _log(tmp_path, PLANNERS)
+    log = tmp_path / "spaced.log"
+    log.write_text(text)
+    assert {row[5] for row in _runs(log)} == {6}  # every run an exact solution
+    assert "\n1024 MB per run\n" in text
+    assert Path("/proc/self/comm").read_text() == "gridplan study\n"

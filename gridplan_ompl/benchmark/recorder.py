@@ -7,9 +7,11 @@ experiment once it has run, before its log is saved.
 
 from __future__ import annotations
 
+import contextlib
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from ompl import base as ob
@@ -135,6 +137,9 @@ def run_benchmark(
     ``before_run(planner)`` and ``after_run(planner)`` are called around each run, the
     latter before the run is recorded. With ``executed`` (and a robot), every trajectory is
     also driven in simulation (see RunRecorder). Save the log afterwards, as usual.
+
+    The request's memory limit holds in a process whose name has a space too (see
+    _process_name_without_spaces).
     """
     recorder = RunRecorder(robot, executed)
 
@@ -146,6 +151,34 @@ def run_benchmark(
     if before_run is not None:
         benchmark.setPreRunEvent(before_run)
     benchmark.setPostRunEvent(post_run)
-    benchmark.benchmark(request)
+    with _process_name_without_spaces():
+        benchmark.benchmark(request)
     recorder.write_into(benchmark)
     return recorder
+
+
+@contextlib.contextmanager
+def _process_name_without_spaces() -> Iterator[None]:
+    """While the block lasts, this process's name with its spaces made underscores.
+
+    The memory limit of an OMPL Benchmark checks the process's memory use, which OMPL reads
+    from /proc/self/stat split on whitespace. A space in the name (setproctitle names Dask's
+    workers "dask worker [tcp://...]", pytest-xdist's "[pytest-xdist running] ...") shifts
+    the fields: OMPL takes the virtual size (in bytes) for the resident set (in pages), so
+    1 MB more address space reads as 4 GB more memory, and every run stops at once as a
+    timeout.
+    """
+    comm = Path("/proc/self/comm")
+    try:
+        name = comm.read_text().rstrip("\n")
+    except OSError:  # no /proc: OMPL reads the memory use another way
+        yield
+        return
+    if not any(character.isspace() for character in name):
+        yield
+        return
+    comm.write_text("".join("_" if character.isspace() else character for character in name))
+    try:
+        yield
+    finally:
+        comm.write_text(name)
