@@ -28,8 +28,8 @@ from rosbags.typesys import Stores, get_typestore
 from timing import best_of, best_of_interleaved
 
 from gridplan_ompl import load_robot, load_world, time_parameterize
-from gridplan_ompl.bag_writer import BagRun, write_bag
-from gridplan_ompl.queries import QuerySolver
+from gridplan_ompl.export.rosbag import BagRun, write_bag
+from gridplan_ompl.runs.queries import QuerySolver
 from gridplan_ompl.simulation import simulate_trajectory
 from gridplan_ompl.world import load_scenarios, read_map_yaml
 from gridplan_ompl.world.ros_map import map_server_values, read_map_image

@@ -28,8 +28,8 @@ from pathlib import Path
 from ompl import util as ou
 from timing import best_of_interleaved
 
-from gridplan_ompl.cluster import Cluster, Task, dask_client, run_tasks
-from gridplan_ompl.queries import solve_queries, solve_queries_on
+from gridplan_ompl.runs.cluster import Cluster, Task, dask_client, run_tasks
+from gridplan_ompl.runs.queries import solve_queries, solve_queries_on
 from gridplan_ompl.world import load_movingai_map, load_movingai_queries
 
 MAPS = Path(__file__).resolve().parent.parent / "tests" / "data" / "movingai"

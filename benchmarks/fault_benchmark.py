@@ -39,7 +39,7 @@ from pathlib import Path
 from ompl import util as ou
 
 from gridplan_ompl.benchmark import StudyConfig, run_study
-from gridplan_ompl.cluster import Cluster, dask_client
+from gridplan_ompl.runs.cluster import Cluster, dask_client
 
 PLANNERS = ("ModifiedAStar", "RRTConnect", "RRTstar")
 RUNS, TIME_LIMIT = 6, 2.0

@@ -125,7 +125,7 @@ def child_ours(map_file: str, scen: str, planner: str, count: str, passes: str, 
 
     from gridplan_ompl import load_robot
     from gridplan_ompl.grid.progress import showing_builds
-    from gridplan_ompl.queries import QuerySolver
+    from gridplan_ompl.runs.queries import QuerySolver
     from gridplan_ompl.world import load_movingai_map, load_movingai_queries
 
     ou.setLogLevel(ou.LOG_ERROR)

@@ -23,7 +23,7 @@ from references import TcodSearch, cell_path_length, tcod_graph
 from timing import best_of
 
 from gridplan_ompl import load_robot
-from gridplan_ompl.queries import QuerySolver, solve_queries
+from gridplan_ompl.runs.queries import QuerySolver, solve_queries
 from gridplan_ompl.world import MovingAIQuery, load_movingai_map, load_movingai_queries
 
 MAPS = Path(__file__).resolve().parent.parent / "tests" / "data" / "movingai"

@@ -2,8 +2,8 @@
 
 Kept to the standard library, so that ``gridplan --help`` shows them without loading
 numpy, OMPL or Dask (see cli/__init__.py); the modules that act on them import them from
-here: the queries per chunk (queries.py), how often a task may lose its worker
-(cluster.py), the storage formats of a written bag (bag_writer.py).
+here: the queries per chunk (runs/queries.py), how often a task may lose its worker
+(runs/cluster.py), the storage formats of a written bag (export/rosbag.py).
 """
 
 # Queries per chunk: what a lost worker or an interrupted run costs at most (per worker),

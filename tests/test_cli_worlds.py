@@ -20,7 +20,7 @@ from gridplan_ompl import load_robot
 from gridplan_ompl.cli import build_parser, main
 from gridplan_ompl.cli.options import FIGURE_DPI, save_figure
 from gridplan_ompl.cli.show import show_figure
-from gridplan_ompl.queries import QuerySolver
+from gridplan_ompl.runs.queries import QuerySolver
 from gridplan_ompl.world import Scenario, load_world, occupancy_mesh
 
 from .maps import (

@@ -18,7 +18,7 @@ from gridplan_ompl.benchmark import DEFAULT_PLANNERS, StudyConfig, figures, run_
 from gridplan_ompl.benchmark import study as study_module
 from gridplan_ompl.benchmark.results import read_runs
 from gridplan_ompl.cli import main
-from gridplan_ompl.queries import QuerySolver, random_scenarios
+from gridplan_ompl.runs.queries import QuerySolver, random_scenarios
 
 from .maps import POCKET, pixel_centre, write_corridor_map
 

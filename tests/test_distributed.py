@@ -31,7 +31,10 @@ import pytest
 from gridplan_ompl.benchmark import StudyConfig, run_study
 from gridplan_ompl.benchmark.study import Experiment, run_experiment_task
 from gridplan_ompl.cli import main
-from gridplan_ompl.cluster import (
+from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
+from gridplan_ompl.planners import ModifiedAStar
+from gridplan_ompl.planners.registry import PlannerEntry, register, unregister
+from gridplan_ompl.runs.cluster import (
     ALLOWED_FAILURES,
     CONNECT_TIMEOUT,
     Cluster,
@@ -39,11 +42,8 @@ from gridplan_ompl.cluster import (
     dask_client,
     run_tasks,
 )
-from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
-from gridplan_ompl.planners import ModifiedAStar
-from gridplan_ompl.planners.registry import PlannerEntry, register, unregister
-from gridplan_ompl.queries import CHUNK_QUERIES, solve_queries, solve_queries_on
-from gridplan_ompl.staging import unfinished_results
+from gridplan_ompl.runs.queries import CHUNK_QUERIES, solve_queries, solve_queries_on
+from gridplan_ompl.runs.staging import unfinished_results
 from gridplan_ompl.world import load_movingai_map, load_movingai_queries, load_scenarios
 
 from .faults import PlannerOnWorkers, crash, grid_a_star_named_crash
@@ -534,7 +534,7 @@ def test_workers_and_scheduler_are_mutually_exclusive(capsys):
 
 def test_the_package_does_not_import_dask():
     code = (
-        "import sys, gridplan_ompl, gridplan_ompl.cluster, gridplan_ompl.cli; "
+        "import sys, gridplan_ompl, gridplan_ompl.runs.cluster, gridplan_ompl.cli; "
         "gridplan_ompl.cli.build_parser(); "
         "print(sorted(m for m in sys.modules if m.split('.')[0] in ('dask', 'distributed')))"
     )

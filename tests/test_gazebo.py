@@ -24,10 +24,10 @@ from scipy.spatial.transform import Rotation
 
 from gridplan_ompl import GridplanInputError, JumpAStar, make_setup, time_parameterize
 from gridplan_ompl.cli import main
-from gridplan_ompl.gazebo import export_gazebo
-from gridplan_ompl.queries import QuerySolver
+from gridplan_ompl.export.gazebo import export_gazebo
 from gridplan_ompl.resources import data_dir, default_robot_file, default_world_file
-from gridplan_ompl.staging import staged_folder
+from gridplan_ompl.runs.queries import QuerySolver
+from gridplan_ompl.runs.staging import staged_folder
 from gridplan_ompl.world import load_world, occupancy_mesh, write_ace_lab
 from gridplan_ompl.world.stl import read_stl
 

@@ -12,7 +12,7 @@ import pytest
 
 from gridplan_ompl import GridplanInputError, load_robot, make_setup
 from gridplan_ompl.cli import main
-from gridplan_ompl.queries import solve_queries
+from gridplan_ompl.runs.queries import solve_queries
 from gridplan_ompl.world import (
     load_movingai_map,
     load_movingai_queries,

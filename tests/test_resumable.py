@@ -1,4 +1,4 @@
-"""The staging folder of a resumable run (gridplan_ompl.staging.resumable): results kept as
+"""The staging folder of a resumable run (gridplan_ompl.runs.staging.resumable): results kept as
 they arrive and across a crash that cut one short, a folder of other settings or of another
 version refused by name, and what an interrupted or failed run says it kept. Real files; the
 studies and query runs that use it are tested with real faults in test_distributed.py."""
@@ -11,7 +11,7 @@ from importlib.metadata import version
 import pytest
 
 from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
-from gridplan_ompl.staging import RESULTS_FILE, RUN_FILE, resumable, unfinished_results
+from gridplan_ompl.runs.staging import RESULTS_FILE, RUN_FILE, resumable, unfinished_results
 
 SETTINGS = {"--runs": "2", "--planners": "JumpAStar,RRTstar"}
 

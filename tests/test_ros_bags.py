@@ -24,7 +24,7 @@ from rosbags.typesys import Stores, get_typestore
 from gridplan_ompl import load_robot
 from gridplan_ompl.cli import main
 from gridplan_ompl.collision import CollisionModel
-from gridplan_ompl.queries import QuerySolver
+from gridplan_ompl.runs.queries import QuerySolver
 from gridplan_ompl.trajectory.samples import DECIMALS
 from gridplan_ompl.world import OCCUPIED, UNKNOWN, load_world, read_map_yaml
 from gridplan_ompl.world.ros_bag import INSTALL_HINT, meant_float32

@@ -17,7 +17,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from ..cluster import Cluster, Task, dask_client, run_tasks, worker_slots
+from ..runs.cluster import Cluster, Task, dask_client, run_tasks, worker_slots
 
 
 def run_on_cluster(

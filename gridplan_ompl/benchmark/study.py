@@ -34,14 +34,14 @@ from ompl import tools as ot
 from tqdm import tqdm
 
 from ..checks import positive_number, seed
-from ..cluster import Cluster, Task
 from ..errors import GridplanInputError
 from ..grid import GridSpec
 from ..planners.registry import make_planner, planner_names
 from ..problem import make_setup, seed_ompl
 from ..resources import default_scenarios_file, default_world_file
 from ..robot import Robot, load_robot
-from ..staging import (
+from ..runs.cluster import Cluster, Task
+from ..runs.staging import (
     check_destination,
     digest,
     resumable,
@@ -279,7 +279,7 @@ def _resolve(config: StudyConfig) -> _Study:
 
 def _cases(config: StudyConfig, study: _Study) -> tuple[dict[str, Scenario], set[str]]:
     """The study's cases in its order, and which of them are the paper's own."""
-    from ..queries import random_scenarios
+    from ..runs.queries import random_scenarios
 
     if config.random_queries is not None:
         for option, given in (("--scenarios", config.scenarios), ("--cases", config.cases)):

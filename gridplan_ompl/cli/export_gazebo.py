@@ -56,7 +56,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..gazebo import export_gazebo
+    from ..export.gazebo import export_gazebo
 
     output_folder(args.out, "world.sdf, the world's mesh, the robot's URDF, commands.csv")
     world = load_world_option(args)

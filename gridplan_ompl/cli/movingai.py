@@ -18,7 +18,7 @@ from .options import (
 )
 
 if TYPE_CHECKING:
-    from ..queries import ChunkEvent, QueryResult
+    from ..runs.queries import ChunkEvent, QueryResult
     from ..world import MovingAIQuery, OccupancyWorld
 
 # Planners whose paths are optimal under the benchmark's rules (8-connected, no corner
@@ -95,7 +95,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from ompl import util as ou
 
-    from ..queries import solve_queries, solve_queries_on
+    from ..runs.queries import solve_queries, solve_queries_on
     from ..world import load_movingai_map, load_movingai_queries
     from ..world.movingai import check_queries_fit, length_format, map_beside
 
@@ -171,7 +171,7 @@ def _solved_and_written(
     written to ``--out`` all or nothing."""
     import csv
 
-    from ..staging import digest, resumable, staged_file, unfinished_run_folder
+    from ..runs.staging import digest, resumable, staged_file, unfinished_run_folder
     from ..world import world_digest
 
     configuration = {

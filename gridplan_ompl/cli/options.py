@@ -19,8 +19,8 @@ from ..planners.registry import planner_names
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from ..bag_writer import BagRun
-    from ..cluster import Cluster
+    from ..export.rosbag import BagRun
+    from ..runs.cluster import Cluster
     from ..world import World
 
 FIGURE_DPI = 120
@@ -113,8 +113,8 @@ def write_bag_option(args: argparse.Namespace, run: BagRun) -> None:
     """Write the ``--bag`` folder all or nothing (nothing without ``--bag``) and say so."""
     if args.bag is None:
         return
-    from ..bag_writer import write_bag
-    from ..staging import staged_folder
+    from ..export.rosbag import write_bag
+    from ..runs.staging import staged_folder
 
     with staged_folder(args.bag, args.force, BAG_FIX) as staging:
         counts = write_bag(
@@ -169,7 +169,7 @@ def cluster_option(args: argparse.Namespace) -> Cluster | None:
     """The cluster ``--workers`` or ``--scheduler`` names; None: run in this process."""
     if args.workers is None and args.scheduler is None:
         return None
-    from ..cluster import Cluster
+    from ..runs.cluster import Cluster
 
     return Cluster(workers=args.workers, scheduler=args.scheduler)
 
@@ -242,7 +242,7 @@ def output_folder(out: Path, writes: str) -> Path:
 def save_figure(figure: Figure, path: Path, dpi: int = FIGURE_DPI) -> None:
     """Write a figure to ``path``, all or nothing, in the format its suffix names (one of
     FIGURE_FORMATS)."""
-    from ..staging import staged_file
+    from ..runs.staging import staged_file
 
     with staged_file(path) as staging:
         figure.savefig(staging, dpi=dpi, format=path.suffix.lower().lstrip("."))

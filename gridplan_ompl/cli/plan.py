@@ -31,8 +31,8 @@ if TYPE_CHECKING:
 
     from ..checks import Point
     from ..planners import GridPlanner
-    from ..queries import QueryResult
     from ..robot import Robot
+    from ..runs.queries import QueryResult
     from ..world import World
 
 DEFAULT_PLANNER = "JumpAStar"
@@ -95,12 +95,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from ompl import util as ou
 
-    from ..bag_writer import BagRun
+    from ..export.rosbag import BagRun
     from ..planners import GridPlanner
     from ..problem import seed_ompl
-    from ..queries import QuerySolver
     from ..robot import load_robot
-    from ..staging import staged_folder
+    from ..runs.queries import QuerySolver
+    from ..runs.staging import staged_folder
     from ..trajectory import time_parameterize
     from ..trajectory.inputs import path_points
     from ..trajectory.samples import write_columns

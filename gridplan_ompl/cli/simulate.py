@@ -95,13 +95,13 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from ompl import util as ou
 
-    from ..bag_writer import BagRun
+    from ..export.rosbag import BagRun
     from ..problem import seed_ompl
     from ..robot import load_robot
+    from ..runs.staging import staged_folder
     from ..simulation import build_model, planned_clearance, simulate_trajectory
     from ..simulation.controllers import controller_named
     from ..simulation.outputs import write_outputs
-    from ..staging import staged_folder
 
     ou.setLogLevel(ou.LOG_ERROR)
     seed_ompl(args.seed)
@@ -146,7 +146,7 @@ def _plan(
     was asked (for the report)."""
     from ..checks import non_negative_number
     from ..errors import GridplanInputError
-    from ..queries import QuerySolver
+    from ..runs.queries import QuerySolver
     from ..trajectory import time_parameterize
     from ..world import default_resolution
 

@@ -22,13 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .checks import positive_number
-from .errors import GridplanInputError
-from .resources import default_robot_file
-from .robot import Robot, load_robot
-from .staging import staged_folder
-from .trajectory.samples import write_columns
-from .world import (
+from ..checks import positive_number
+from ..errors import GridplanInputError
+from ..resources import default_robot_file
+from ..robot import Robot, load_robot
+from ..runs.staging import staged_folder
+from ..trajectory.samples import write_columns
+from ..world import (
     MeshWorld,
     OccupancyWorld,
     World,
@@ -37,8 +37,8 @@ from .world import (
     load_world,
     occupancy_mesh,
 )
-from .world.occupancy import EXTRUSION_HEIGHT
-from .world.sdf import included_model, plugin, sdf_world, static_mesh_model
+from ..world.occupancy import EXTRUSION_HEIGHT
+from ..world.sdf import included_model, plugin, sdf_world, static_mesh_model
 
 WORLD_FILE = "world.sdf"
 COMMANDS_FILE = "commands.csv"

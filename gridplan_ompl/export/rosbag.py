@@ -31,17 +31,17 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
-from .constants import BAG_STORAGES
-from .errors import GridplanInputError
-from .world import MeshWorld, OccupancyWorld, World
-from .world.occupancy import OCCUPIED, UNKNOWN
-from .world.ros_bag import require_rosbags
-from .world.ros_map import GRID_FREE, GRID_OCCUPIED, GRID_UNKNOWN
+from ..constants import BAG_STORAGES
+from ..errors import GridplanInputError
+from ..world import MeshWorld, OccupancyWorld, World
+from ..world.occupancy import OCCUPIED, UNKNOWN
+from ..world.ros_bag import require_rosbags
+from ..world.ros_map import GRID_FREE, GRID_OCCUPIED, GRID_UNKNOWN
 
 if TYPE_CHECKING:
-    from .robot import Robot
-    from .simulation.run import ExecutedRun
-    from .trajectory import Trajectory
+    from ..robot import Robot
+    from ..simulation.run import ExecutedRun
+    from ..trajectory import Trajectory
 
 MAP_FRAME, ODOM_FRAME, BASE_FRAME = "map", "odom", "base_footprint"
 OCCUPANCY_GRID = "nav_msgs/msg/OccupancyGrid"
@@ -85,7 +85,7 @@ def write_bag(
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.typesys import Stores, get_typestore
 
-    from .trajectory.trajectory import SAMPLE_STEP
+    from ..trajectory.trajectory import SAMPLE_STEP
 
     start = time.time_ns() if start_ns is None else start_ns
     world = run.world

@@ -29,8 +29,8 @@ from typing import TYPE_CHECKING, Any
 
 from ompl import util as ou
 
-from .constants import ALLOWED_FAILURES
-from .errors import GridplanInputError, GridplanTaskError
+from ..constants import ALLOWED_FAILURES
+from ..errors import GridplanInputError, GridplanTaskError
 
 if TYPE_CHECKING:
     from distributed import Client, Future

@@ -25,19 +25,19 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from .checks import Point, positive_number
-from .constants import CHUNK_QUERIES
-from .errors import GridplanInputError
-from .grid import GridSpec, ValidityGrid
-from .grid.directions import node_offsets
-from .grid.validity import build
-from .planners import GridPlanner
-from .planners.graph import SearchGraph
-from .planners.registry import make_planner
-from .problem import make_setup, on_floor, seed_ompl, status_text
-from .robot import Robot, load_robot
-from .trajectory.inputs import path_points
-from .world import MovingAIQuery, OccupancyWorld, Scenario, World, load_movingai_map
+from ..checks import Point, positive_number
+from ..constants import CHUNK_QUERIES
+from ..errors import GridplanInputError
+from ..grid import GridSpec, ValidityGrid
+from ..grid.directions import node_offsets
+from ..grid.validity import build
+from ..planners import GridPlanner
+from ..planners.graph import SearchGraph
+from ..planners.registry import make_planner
+from ..problem import make_setup, on_floor, seed_ompl, status_text
+from ..robot import Robot, load_robot
+from ..trajectory.inputs import path_points
+from ..world import MovingAIQuery, OccupancyWorld, Scenario, World, load_movingai_map
 
 if TYPE_CHECKING:
     from .cluster import Cluster

@@ -17,7 +17,7 @@ from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
-from .errors import GridplanInputError, GridplanTaskError
+from ..errors import GridplanInputError, GridplanTaskError
 
 
 @contextmanager
