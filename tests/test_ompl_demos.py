@@ -48,16 +48,35 @@ def maze_setup(point2d, name: str, planner_class):
     return environment, start, goal
 
 
+@pytest.fixture
+def checker_calls(point2d, monkeypatch):
+    """Counts the calls of the demo's own checker (patched before the environment binds it)."""
+    calls = [0]
+    original = point2d.Plane2DEnvironment.isStateValid
+
+    def counting(self, state):
+        calls[0] += 1
+        return original(self, state)
+
+    monkeypatch.setattr(point2d.Plane2DEnvironment, "isStateValid", counting)
+    return calls
+
+
 @pytest.mark.parametrize(
     ("name", "planner_class"),
     [("normal", JumpAStar), ("thick", ModifiedAStar), ("thin", JumpPointSearch)],
 )
-def test_each_connected_maze_is_solved_within_simple_setups_default_second(
-    point2d, name, planner_class
+def test_each_connected_maze_is_solved_asking_the_checker_less_than_once_a_pixel(
+    point2d, checker_calls, name, planner_class
 ):
+    # How fast (within SimpleSetup's default second) is benchmarks/maze_benchmark.py's to
+    # measure; what makes it fast is checked here: the cells and moves the search reaches
+    # are asked about, not the whole grid (an eager grid asks about 3 times per pixel).
     environment, start, goal = maze_setup(point2d, name, planner_class)
     ss = environment.ss_
-    assert ss.solve().getStatus() == EXACT  # SimpleSetup's default: 1 s
+    assert ss.solve(60.0).getStatus() == EXACT
+    pixels = environment.ppm_.getWidth() * environment.ppm_.getHeight()
+    assert 0 < checker_calls[0] < pixels
     path = ss.getSolutionPath()
     assert path.check()
     first, last = path.getState(0), path.getState(path.getStateCount() - 1)
