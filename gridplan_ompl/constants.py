@@ -3,7 +3,8 @@
 Kept to the standard library, so that ``gridplan --help`` shows them without loading
 numpy, OMPL or Dask (see cli/__init__.py); the modules that act on them import them from
 here: the queries per chunk (runs/queries.py), how often a task may lose its worker
-(runs/cluster.py), the storage formats of a written bag (export/rosbag.py).
+(runs/cluster.py), the storage formats of a written bag (export/rosbag.py), the
+clearance objective's defaults (planners/objectives.py).
 """
 
 # Queries per chunk: what a lost worker or an interrupted run costs at most (per worker),
@@ -14,3 +15,7 @@ CHUNK_QUERIES = 20
 ALLOWED_FAILURES = 3
 # The storage formats of a rosbag2 bag we write, the default first.
 BAG_STORAGES = ("mcap", "sqlite3")
+# ClearanceObjective's defaults, Nav2's inflation layer's: the distance (m) from the
+# robot's centre within which the cost rises, and how fast it decays with it (1/m).
+INFLATION_RADIUS = 0.55
+COST_SCALING_FACTOR = 10.0

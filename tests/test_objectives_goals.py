@@ -28,6 +28,8 @@ from gridplan_ompl.grid.directions import DIRECTIONS
 
 EXACT = ob.PlannerStatus.EXACT_SOLUTION
 RESOLUTION = 0.1
+# A diagonal move of the grid: the integration step at which it weighs moves exactly.
+DIAGONAL = math.sqrt(2.0) * RESOLUTION
 
 
 def map_setup(blocked: np.ndarray, radius: float = 0.14) -> og.SimpleSetup:
@@ -103,7 +105,7 @@ def test_the_clearance_objective_is_optimised_exactly_on_the_graph(planner_class
     ss = map_setup(room(seed))
     si = ss.getSpaceInformation()
     set_ends(ss, (1, 1), (38, 28))
-    objective = ClearanceObjective(si, inflation_radius=0.6, cost_scaling_factor=3.0)
+    objective = ClearanceObjective(si, 0.6, 3.0, integration_step=DIAGONAL)
     planner = planner_class(si, resolution=RESOLUTION)
     status, path = solved_with(ss, planner, objective)
     assert status == EXACT
@@ -129,7 +131,7 @@ def test_the_clearance_objective_keeps_away_from_the_corner_the_shortest_path_gr
     ss = map_setup(blocked)
     si = ss.getSpaceInformation()
     set_ends(ss, (3, 3), (36, 3))
-    objective = ClearanceObjective(si, inflation_radius=0.8, cost_scaling_factor=3.0)
+    objective = ClearanceObjective(si, 0.8, 3.0, integration_step=DIAGONAL)
     _, clear = solved_with(ss, ModifiedAStar(si, resolution=RESOLUTION), objective)
     clear_length, clear_clearance = clear.length(), min_clearance(clear, si)
     ss.clear()
@@ -144,7 +146,7 @@ def test_jump_astar_on_the_clearance_objective_is_never_below_the_optimum():
     ss = map_setup(room(1))
     si = ss.getSpaceInformation()
     set_ends(ss, (1, 1), (38, 28))
-    objective = ClearanceObjective(si, inflation_radius=0.6, cost_scaling_factor=3.0)
+    objective = ClearanceObjective(si, 0.6, 3.0, integration_step=DIAGONAL)
     planner = JumpAStar(si, resolution=RESOLUTION)
     status, path = solved_with(ss, planner, objective)
     best = dijkstra_cost(planner, objective, (1, 1), (38, 28), False)
@@ -157,9 +159,7 @@ def test_a_weighted_sum_of_length_and_clearance_is_optimised_as_its_sum():
     set_ends(ss, (1, 1), (38, 28))
     combined = ob.MultiOptimizationObjective(si)
     combined.addObjective(ob.PathLengthOptimizationObjective(si), 5.0)
-    combined.addObjective(
-        ClearanceObjective(si, inflation_radius=0.6, cost_scaling_factor=3.0), 1.0
-    )
+    combined.addObjective(ClearanceObjective(si, 0.6, 3.0, integration_step=DIAGONAL), 1.0)
     planner = ModifiedAStar(si, resolution=RESOLUTION)
     status, path = solved_with(ss, planner, combined)
     assert status == EXACT
@@ -172,7 +172,7 @@ def test_weighted_search_stays_within_its_bound_with_fewer_expansions(weight):
     ss = map_setup(room(0))
     si = ss.getSpaceInformation()
     set_ends(ss, (1, 1), (38, 28))
-    objective = ClearanceObjective(si, inflation_radius=0.6, cost_scaling_factor=3.0)
+    objective = ClearanceObjective(si, 0.6, 3.0, integration_step=DIAGONAL)
     optimal = ModifiedAStar(si, resolution=RESOLUTION)
     _, best = solved_with(ss, optimal, objective)
     weighted = ModifiedAStar(si, resolution=RESOLUTION, weight=weight)
@@ -314,11 +314,48 @@ def test_planners_of_path_length_only_refuse_another_objective(planner_class, ca
     assert f"{planner_class.__name__} optimises path length only" in capfd.readouterr().err
 
 
+def test_a_long_motion_past_an_obstacle_costs_what_passing_it_costs():
+    blocked = np.zeros((40, 30), dtype=bool)
+    blocked[18:22, 12:15] = True  # a block under the middle of the motion
+    ss = map_setup(blocked)
+    si = ss.getSpaceInformation()
+    objective = ClearanceObjective(si, 0.6, 3.0, integration_step=DIAGONAL)
+    a, middle, b = si.allocState(), si.allocState(), si.allocState()
+    (a[0], a[1]), (middle[0], middle[1]), (b[0], b[1]) = (0.9, 1.7), (2.0, 1.7), (3.1, 1.7)
+    cost = objective.motionCost(a, b).value()
+    ends = [objective.stateCost(state).value() for state in (a, b)]
+    assert ends == [1.0, 1.0]  # both ends beyond the inflation radius
+    # The motion passes 0.2 m above the block, where the factor rises: its cost is more
+    # than its length, and is the sum of its halves' (the same samples).
+    assert cost > si.distance(a, b) * 1.2
+    halves = objective.motionCost(a, middle).value() + objective.motionCost(middle, b).value()
+    assert cost == pytest.approx(halves, rel=1e-12)
+
+
+def test_a_grid_finer_than_the_objectives_integration_step_says_it_is_approximate(capfd):
+    ss = map_setup(room(0))
+    si = ss.getSpaceInformation()
+    set_ends(ss, (1, 1), (38, 28))
+    fine = ClearanceObjective(si, 0.6, 3.0, integration_step=RESOLUTION / 2)
+    planner = ModifiedAStar(si, resolution=RESOLUTION)
+    capfd.readouterr()
+    status, path = solved_with(ss, planner, fine)
+    assert status == EXACT
+    assert "finer than the grid's diagonal moves" in capfd.readouterr().err
+    # Its cost is the objective's own, a little above the graph's own measure.
+    assert planner.stats.cost == path.cost(fine).value()
+    coarse = ClearanceObjective(si, 0.6, 3.0, integration_step=DIAGONAL)
+    assert path.cost(fine).value() != pytest.approx(path.cost(coarse).value(), rel=1e-9)
+    capfd.readouterr()
+    solved_with(ss, ModifiedAStar(si, resolution=RESOLUTION), coarse)
+    assert "finer than" not in capfd.readouterr().err
+
+
 def test_ompls_planners_optimise_the_same_clearance_objective():
     ss = map_setup(room(0))
     si = ss.getSpaceInformation()
     set_ends(ss, (1, 1), (38, 28))
-    objective = ClearanceObjective(si, inflation_radius=0.6, cost_scaling_factor=3.0)
+    objective = ClearanceObjective(si, 0.6, 3.0, integration_step=DIAGONAL)
     ss.getProblemDefinition().setOptimizationObjective(objective)
     ss.setPlanner(og.RRTstar(si))
     assert ss.solve(0.5).getStatus() in (EXACT, ob.PlannerStatus.APPROXIMATE_SOLUTION)

@@ -41,7 +41,7 @@ from ..grid.validity import build
 from . import search
 from .goals import GoalRefused, GoalTarget, goal_target, query_for
 from .graph import GraphRule, NotReady, SearchGraph
-from .objectives import cell_factors
+from .objectives import cell_factors, integration_step
 from .shared import SharedGrid, shared_grid
 
 HEURISTICS = {"octile": search.OCTILE, "euclidean": search.EUCLIDEAN}
@@ -304,6 +304,15 @@ class GridPlanner(ob.Planner):
                 f"{self.getName()} optimises path length only (objective "
                 f"{type(objective).__name__}); use ModifiedAStar, GridAStar or JumpAStar",
                 ou.OMPL_ERROR,
+            )
+        diagonal = math.sqrt(2.0) * self.resolution
+        if factors is not None and integration_step(objective) < diagonal * (1 - 1e-9):
+            ou.OMPL_WARN(
+                f"{self.getName()}: the objective integrates every "
+                f"{integration_step(objective):g} m, finer than the grid's diagonal moves "
+                f"({diagonal:g} m), which are weighed by their two cells' factors: the path "
+                "is optimal for that approximation, its reported cost is the objective's; "
+                f"give the objective integration_step={diagonal:g} to make it exact"
             )
         return factors
 

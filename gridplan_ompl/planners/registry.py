@@ -1,6 +1,7 @@
 """The planners gridplan knows by name, ours and OMPL's: what each is, what it takes and
-how it is drawn. The command line, studies, figures and ``QuerySolver`` read this, so a
-planner registered here (``register``) is known to all of them.
+how it is drawn, and the optimization objectives it knows by name. The command line,
+studies, figures and ``QuerySolver`` read this, so a planner registered here
+(``register``) is known to all of them.
 
 An entry's name is the one every output shows (its planner's ``getName()``). Its class
 is named as ``"module:Class"`` (or given as a class), and imported only when a planner
@@ -9,11 +10,14 @@ is made: ``gridplan --help`` lists the names without loading numpy or OMPL.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from importlib import import_module
 from typing import Any
 
+from ..checks import non_negative_number, positive_number
+from ..constants import COST_SCALING_FACTOR, INFLATION_RADIUS
 from ..errors import GridplanInputError
 
 
@@ -116,3 +120,84 @@ for _entry in (
     PlannerEntry("kBITstar", "ompl.geometric:BITstar", colour="tab:olive"),
 ):
     register(_entry)
+
+
+# The objectives ``ObjectiveChoice`` names, as ``--objective`` spells them.
+OBJECTIVES = ("length", "clearance")
+
+
+@dataclass(frozen=True)
+class ObjectiveChoice:
+    """An optimization objective by name, as plain data (a study's configuration keeps it,
+    a Dask task carries it): ``length``, OMPL's path length (what every planner optimises
+    without an objective), or ``clearance``, ``ClearanceObjective`` with its
+    ``inflation_radius`` (m) and ``cost_scaling_factor`` (1/m). ``make(si, resolution)``
+    makes the objective itself."""
+
+    name: str = "length"
+    inflation_radius: float = INFLATION_RADIUS
+    cost_scaling_factor: float = COST_SCALING_FACTOR
+
+    @classmethod
+    def parse(cls, text: str) -> ObjectiveChoice:
+        """``length``, ``clearance`` or ``clearance:RADIUS,SCALE`` (e.g.
+        ``clearance:0.6,3.0``); GridplanInputError saying what is accepted otherwise."""
+        name, _, parameters = text.strip().partition(":")
+        if name not in OBJECTIVES:
+            raise GridplanInputError(f"unknown objective {text!r}; {OBJECTIVE_FIX}")
+        if name == "length" and parameters:
+            raise GridplanInputError(f"objective {text!r}: length takes no parameters")
+        if not parameters:
+            return cls(name)
+        values = parameters.split(",")
+        if len(values) != 2:
+            raise GridplanInputError(f"objective {text!r}: {OBJECTIVE_FIX}")
+        radius, scale = (_number(value, text) for value in values)
+        return cls(
+            name,
+            positive_number(radius, f"objective {text!r}: the inflation radius (m)"),
+            non_negative_number(scale, f"objective {text!r}: the cost scaling factor (1/m)"),
+        )
+
+    @property
+    def is_length(self) -> bool:
+        return self.name == "length"
+
+    def make(self, si: Any, resolution: float) -> Any:
+        """The ``ob.OptimizationObjective`` on ``si`` this choice names, integrated (a
+        clearance objective) at a diagonal move of the grid of ``resolution``: the grid
+        planners at that resolution optimise it exactly, and every planner is measured
+        by the same objective."""
+        if self.is_length:
+            from ompl import base as ob
+
+            return ob.PathLengthOptimizationObjective(si)
+        from .objectives import ClearanceObjective
+
+        return ClearanceObjective(
+            si,
+            self.inflation_radius,
+            self.cost_scaling_factor,
+            integration_step=math.sqrt(2.0) * resolution,
+        )
+
+    def __str__(self) -> str:
+        if self.is_length:
+            return self.name
+        return f"{self.name}:{self.inflation_radius:g},{self.cost_scaling_factor:g}"
+
+
+PATH_LENGTH = ObjectiveChoice()
+OBJECTIVE_FIX = (
+    "choose length, or clearance[:RADIUS,SCALE] (e.g. clearance:0.6,3.0: Nav2's inflation "
+    "radius in m and cost scaling factor in 1/m)"
+)
+
+
+def _number(text: str, objective: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise GridplanInputError(
+            f"objective {objective!r}: {text.strip()!r} is not a number; {OBJECTIVE_FIX}"
+        ) from None

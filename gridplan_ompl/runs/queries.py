@@ -33,7 +33,7 @@ from ..grid.directions import node_offsets
 from ..grid.validity import build
 from ..planners import GridPlanner
 from ..planners.graph import SearchGraph
-from ..planners.registry import make_planner
+from ..planners.registry import PATH_LENGTH, ObjectiveChoice, make_planner
 from ..problem import make_setup, on_floor, seed_ompl, status_text
 from ..robot import Robot, load_robot
 from ..trajectory.inputs import path_points
@@ -47,21 +47,24 @@ if TYPE_CHECKING:
 class QueryResult:
     """What one solve found. ``status`` is the planner's status in words
     (``problem.status_text``), ``code`` its number; ``path`` is the planner's path,
-    ``(0, 2)`` when unsolved; ``expanded`` counts a grid planner's expanded nodes (None
-    for other planners)."""
+    ``(0, 2)`` when unsolved; ``cost`` is its cost under the solver's objective (its
+    length for path length; NaN when unsolved); ``expanded`` counts a grid planner's
+    expanded nodes (None for other planners)."""
 
     status: str
     code: int
     solved: bool
     length: float
+    cost: float
     expanded: int | None
     planning_time: float
     path: np.ndarray
 
 
 class QuerySolver:
-    """One world, one robot (its radius inflated by ``safety_margin``), one planner:
-    ``solve(start, goal)`` query after query."""
+    """One world, one robot (its radius inflated by ``safety_margin``), one planner
+    (with heuristic ``weight``, where it takes one), one objective: ``solve(start, goal)``
+    query after query."""
 
     def __init__(
         self,
@@ -73,6 +76,8 @@ class QuerySolver:
         start: Point,
         goal: Point,
         safety_margin: float = 0.0,
+        objective: ObjectiveChoice = PATH_LENGTH,
+        weight: float = 1.0,
     ) -> None:
         self.world = world
         self.robot = robot
@@ -81,7 +86,9 @@ class QuerySolver:
             start=start, goal=goal, world=world, robot=robot, safety_margin=safety_margin
         )
         self.si = self.setup.getSpaceInformation()
-        self.planner = make_planner(planner, self.si, resolution)
+        self.objective = objective.make(self.si, resolution)
+        self.setup.setOptimizationObjective(self.objective)
+        self.planner = make_planner(planner, self.si, resolution, weight)
         self.setup.setPlanner(self.planner)
         # Before any query's time limit starts: a grid planner's setup compiles (or loads)
         # its kernels, which on a fresh install takes seconds.
@@ -117,6 +124,7 @@ class QuerySolver:
             code=status.getStatus().value,
             solved=solved,
             length=path.length() if path is not None else math.nan,
+            cost=path.cost(self.objective).value() if path is not None else math.nan,
             expanded=self.planner.stats.expanded if isinstance(self.planner, GridPlanner) else None,
             planning_time=elapsed,
             path=path_points(path) if path is not None else np.zeros((0, 2)),
@@ -155,13 +163,15 @@ class QuerySolver:
         )
 
     def simplified(self, points: np.ndarray) -> og.PathGeometric:
-        """The path through ``points``, shortened by OMPL's PathSimplifier."""
+        """The path through ``points``, simplified by OMPL's PathSimplifier under the
+        solver's objective (shortened for path length; a change that costs more under a
+        clearance objective is not made)."""
         path = og.PathGeometric(self.si)
         state = self.si.allocState()
         for x, y in points.tolist():
             state[0], state[1] = x, y
             path.append(state)
-        og.PathSimplifier(self.si).simplifyMax(path)
+        og.PathSimplifier(self.si, None, self.objective).simplifyMax(path)
         return path
 
 

@@ -19,6 +19,8 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+    from ..grid import GridSpec
+
 # Figure width in inches; the height follows the floor's aspect ratio, within limits.
 _WIDTH = 10.0
 _HEIGHT_RANGE = (3.0, 12.0)
@@ -123,3 +125,15 @@ def draw_footprint(ax: Axes, point: Point, radius: float, colour: str, label: st
     if radius > 0:
         ax.add_patch(Circle(point, radius, facecolor="none", edgecolor=colour, linewidth=1.2))
     ax.plot(*point, "o", color=colour, markersize=4, label=label)
+
+
+def draw_cost_field(ax: Axes, spec: GridSpec, factors: np.ndarray, label: str) -> None:
+    """An objective's cost factor of each cell of ``spec`` ((nx, ny), NaN where the robot
+    cannot stand, left clear) as a colour field under the paths, with a colour bar."""
+    (x0, y0), (x1, y1) = spec.low, spec.low + np.array(spec.shape) * spec.resolution
+    field = np.ma.masked_invalid(factors.T)
+    image = ax.imshow(
+        field, origin="lower", extent=(x0, x1, y0, y1), interpolation="nearest",
+        cmap="YlOrRd", alpha=0.6, zorder=0.5,
+    )  # fmt: skip
+    ax.figure.colorbar(image, ax=ax, shrink=0.6, pad=0.01, label=label)
