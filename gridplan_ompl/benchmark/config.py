@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..checks import DEFAULT_SEED
-from ..planners.registry import planner_names
+from ..planners.registry import PATH_LENGTH, ObjectiveChoice, planner_names
 
 # A study compares every registered planner unless told which (``planners/registry.py``:
 # ours and OMPL's, by the names every output shows).
@@ -34,6 +34,9 @@ class StudyConfig:
     world's name. ``seed`` seeds OMPL's random numbers and the random queries.
     ``simulate`` drives every solved run's trajectory in MuJoCo with the tracking
     controller and records how far the robot strayed and what it touched.
+    ``objective`` is what every planner optimises (and every run's ``objective cost``
+    measures), ``weight`` the heuristic weight of the planners that take one (the others
+    search as always).
     ``resume`` continues the unfinished study of these options in ``out / .NAME.partial``
     (see ``study.run_study``); ``force`` replaces an existing study folder and, without
     ``resume``, deletes an unfinished study's staging folder.
@@ -55,3 +58,5 @@ class StudyConfig:
     random_queries: int | None = None
     seed: int = DEFAULT_SEED
     resume: bool = False
+    objective: ObjectiveChoice = PATH_LENGTH
+    weight: float = 1.0

@@ -13,9 +13,10 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from ..grid import GridSpec
+from ..planners.objectives import CostField
 from ..planners.registry import colour, grid_planners
 from ..robot import Robot
-from ..world import Scenario, World, draw_floor_plan, view_box
+from ..world import Scenario, World, draw_cost_field, draw_floor_plan, view_box
 from .recorder import RunRecorder
 from .results import read_runs
 
@@ -68,15 +69,24 @@ def _unsolved(recorder: RunRecorder) -> list[str]:
     return [name for name in recorder.runs if name not in recorder.paths]
 
 
-def paths_figure(scenario: Scenario, recorder: RunRecorder, world: World, robot: Robot) -> Figure:
-    """Every planner's first solution on the floor plan, zoomed to the paths; the planners
-    that found none are in the legend, saying so."""
+def paths_figure(
+    scenario: Scenario,
+    recorder: RunRecorder,
+    world: World,
+    robot: Robot,
+    cost: CostField | None = None,
+) -> Figure:
+    """Every planner's first solution on the floor plan, zoomed to the paths, over the
+    objective's ``cost`` field if given; the planners that found none are in the legend,
+    saying so."""
     case = scenario.name
     shown = np.vstack([*recorder.grid_paths.values(), *recorder.paths.values(), _query(scenario)])
     # Room on the right for the legend, which covers no part of the lab there.
     figure = Figure(figsize=(panel_width(world, shown, 6.4) + 2.8, 6.8), layout="constrained")
     ax = figure.add_subplot()
     draw_floor_plan(ax, world, robot, shown)
+    if cost is not None:
+        draw_cost_field(ax, *cost, "cost factor (objective per metre)")
     for name, path in recorder.grid_paths.items():
         ax.plot(path[:, 0], path[:, 1], color=colour(name), linewidth=1.6, label=name)
     for name, path in recorder.paths.items():
@@ -204,16 +214,18 @@ def write_figures(
     scenarios: dict[str, Scenario],
     resolution: float,
     folder: Path,
+    cost: CostField | None = None,
 ) -> list[Path]:
     """Write every figure of the study as PNG into ``folder``; returns their paths.
 
     ``recorders`` holds each case's runs on the study's grid, of ``resolution`` metres;
-    ``scenarios`` each case's start and goal.
+    ``scenarios`` each case's start and goal; ``cost`` the objective's cost field
+    (``objectives.cost_field``), drawn under the paths, None for path length.
     """
     written = []
     for case, recorder in recorders.items():
         if recorder.paths or recorder.grid_paths:
-            figure = paths_figure(scenarios[case], recorder, world, robot)
+            figure = paths_figure(scenarios[case], recorder, world, robot, cost)
             written.append(_save(figure, folder / f"paths_{case}.png"))
         if recorder.grid_paths:
             figure = expanded_figure(scenarios[case], recorder, world, robot, resolution)

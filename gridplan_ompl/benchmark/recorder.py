@@ -31,6 +31,7 @@ PATH_STEPS = "path steps INTEGER"
 VALIDITY_TIME = "validity time REAL"
 SEARCH_TIME = "search time REAL"
 GRAPH_STATES = "graph states INTEGER"
+OBJECTIVE_COST = "objective cost REAL"
 TRAJECTORY_DURATION = "trajectory duration REAL"
 EXECUTED_DEVIATION = "executed deviation REAL"
 EXECUTED_CONTACTS = "executed contacts INTEGER"
@@ -79,6 +80,9 @@ class RunRecorder:
             pdef = planner.getProblemDefinition()
             if pdef.hasExactSolution():
                 path = pdef.getSolutionPath()
+                if pdef.hasOptimizationObjective():
+                    cost = path.cost(pdef.getOptimizationObjective()).value()
+                    properties[OBJECTIVE_COST] = repr(cost)
                 if name not in self.paths:
                     self.paths[name] = path_points(path)
                 if self.robot is not None:
@@ -131,7 +135,8 @@ def run_benchmark(
 
     Each run of a grid planner gets ``expanded nodes``, ``generated nodes``, ``grid cost``,
     ``path steps``, ``validity time`` and ``search time``, and ``graph states`` holds its
-    expanded-node count; given a robot, every solved run also gets the ``trajectory
+    expanded-node count; every solved run of a problem with an objective gets its path's
+    ``objective cost``; given a robot, every solved run also gets the ``trajectory
     duration`` of the smooth TOPP-RA trajectory along its solution. This replaces the
     benchmark's post-run event (and, with ``before_run``, its pre-run event);
     ``before_run(planner)`` and ``after_run(planner)`` are called around each run, the

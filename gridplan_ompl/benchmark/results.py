@@ -16,6 +16,7 @@ COLUMNS = {
     "time": "time",
     "length": "solution_length",
     "simplified_length": "simplified_solution_length",
+    "objective_cost": "objective_cost",
     "trajectory_duration": "trajectory_duration",
     "expanded": "expanded_nodes",
     "generated": "generated_nodes",
@@ -64,6 +65,8 @@ class StudySettings:
     runs: int
     time_limit: float
     seed: int  # of OMPL's random numbers (and of the random queries, if any)
+    objective: str = "length"  # as --objective names it
+    weight: float = 1.0  # the heuristic weight of the planners that take one
 
 
 def read_runs(database: Path) -> list[PlannerRuns]:
@@ -104,13 +107,24 @@ def read_runs(database: Path) -> list[PlannerRuns]:
 
 
 def read_settings(database: Path) -> StudySettings:
-    """The study's name (the database's file name), runs per planner, time limit and seed."""
+    """The study's name (the database's file name), runs per planner, time limit, seed,
+    objective and heuristic weight (a database from before these were recorded: path
+    length, weight 1)."""
     with sqlite3.connect(database) as connection:
-        runs, time_limit, seed = connection.execute(
-            "SELECT MAX(runcount), MAX(timelimit), MAX(study_seed) FROM experiments"
+        present = {row[1] for row in connection.execute("PRAGMA table_info(experiments)")}
+        objective = "MAX(objective)" if "objective" in present else "'length'"
+        weight = "MAX(heuristic_weight)" if "heuristic_weight" in present else "1.0"
+        runs, time_limit, seed, objective, weight = connection.execute(
+            "SELECT MAX(runcount), MAX(timelimit), MAX(study_seed), "
+            f"{objective}, {weight} FROM experiments"
         ).fetchone()
     return StudySettings(
-        name=Path(database).stem, runs=int(runs), time_limit=float(time_limit), seed=int(seed)
+        name=Path(database).stem,
+        runs=int(runs),
+        time_limit=float(time_limit),
+        seed=int(seed),
+        objective=str(objective),
+        weight=float(weight),
     )
 
 

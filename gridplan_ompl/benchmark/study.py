@@ -36,7 +36,8 @@ from tqdm import tqdm
 from ..checks import positive_number, seed
 from ..errors import GridplanInputError
 from ..grid import GridSpec
-from ..planners.registry import make_planner, planner_names
+from ..planners.objectives import CostField, cost_field
+from ..planners.registry import make_planner, planner_entry, planner_names
 from ..problem import make_setup, seed_ompl
 from ..resources import default_scenarios_file, default_world_file
 from ..robot import Robot, load_robot
@@ -175,8 +176,10 @@ def run_study(
                 ot.readBenchmarkLog(str(database), [str(log) for log in logs], False)
                 ot.computeViews(str(database), False)
             table = write_table(database, staging / "table1.md")
+            cost = _cost_field(config, study, cases)
             figures = write_figures(
                 database, recorders, study.world, study.robot, cases, study.resolution, staging,
+                cost,
             )  # fmt: skip
             note = _scenarios_note(config, study)
             scenarios = write_scenarios(cases, staging / SCENARIOS_FILE, note)
@@ -194,6 +197,16 @@ def run_study(
         kept=kept,
         ran=len(missing),
     )
+
+
+def _cost_field(config: StudyConfig, study: _Study, cases: dict[str, Scenario]) -> CostField | None:
+    """The objective's cost field on the study's grid, to draw under the paths (None for
+    path length)."""
+    if config.objective.is_length:
+        return None
+    ss = make_setup(scenario=next(iter(cases.values())), world=study.world, robot=study.robot)
+    si = ss.getSpaceInformation()
+    return cost_field(si, config.objective.make(si, study.resolution), study.resolution)
 
 
 def _configuration(
@@ -218,6 +231,8 @@ def _configuration(
         "memory limit (MB)": repr(config.memory_limit_mb),
         "--resolution": repr(study.resolution),
         "--simulate": str(config.simulate),
+        "--objective": str(config.objective),
+        "--weight": repr(config.weight),
     }
 
 
@@ -456,9 +471,13 @@ def _run_experiment(
     benchmark.addExperimentParameter("paper_case", "INTEGER", str(int(experiment.paper_case)))
     # OMPL's own "seed" column is the first seed of the process, not the one set last.
     benchmark.addExperimentParameter("study_seed", "INTEGER", str(config.seed))
+    benchmark.addExperimentParameter("objective", "VARCHAR(64)", str(config.objective))
+    benchmark.addExperimentParameter("heuristic_weight", "REAL", repr(config.weight))
     si = ss.getSpaceInformation()
+    ss.setOptimizationObjective(config.objective.make(si, experiment.resolution))
     for name in experiment.planners:
-        benchmark.addPlanner(make_planner(name, si, experiment.resolution))
+        weight = config.weight if planner_entry(name).weighted else 1.0
+        benchmark.addPlanner(make_planner(name, si, experiment.resolution, weight))
     request = ot.Request(config.time_limit, config.memory_limit_mb, config.runs)
     request.displayProgress = False
     request.saveConsoleOutput = False

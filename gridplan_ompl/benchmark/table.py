@@ -70,7 +70,7 @@ def write_table(database: Path, path: Path) -> Path:
             *_table_one(paper_grid),
             *_cost_check([g for g in main if g.paper_case]),
         ]
-    lines += ["", "## Every planner", "", *_every_planner(main)]
+    lines += ["", "## Every planner", "", *_every_planner(main, settings.objective != "length")]
     if paper:
         lines += ["", "## Differences from the paper", "", *_differences(main, paper_grid)]
     else:
@@ -105,6 +105,16 @@ def _header(
         f"{count(settings.runs, 'run')} per planner and case, {settings.time_limit:g} s per "
         f"run, seed {settings.seed}: {', '.join(planners)} on {', '.join(_cases(main))}.",
     ]
+    if settings.objective != "length":
+        lines[-1] += (
+            f" The objective was {settings.objective}: the optimising planners optimised it, "
+            "and it measures every path's cost."
+        )
+    if settings.weight != 1.0:
+        lines[-1] += (
+            f" The planners that take a heuristic weight searched with weight "
+            f"{settings.weight:g} (a path within {settings.weight:g} times the optimum)."
+        )
     if paper_grid:
         lines[-1] += (
             f" The grid planners also ran on the paper's grid ({_resolution(paper_grid)}) "
@@ -193,7 +203,8 @@ def _cost_check(main: list[PlannerRuns]) -> list[str]:
     ]
 
 
-def _every_planner(main: list[PlannerRuns]) -> list[str]:
+def _every_planner(main: list[PlannerRuns], costed: bool) -> list[str]:
+    """A row per planner and case; with ``costed``, the objective's cost of the path too."""
     simulated = any(np.isfinite(g.values["executed_deviation"]).any() for g in main)
     lines = [
         "Medians over solved runs. Time is the planner's solve time as OMPL's Benchmark "
@@ -202,11 +213,11 @@ def _every_planner(main: list[PlannerRuns]) -> list[str]:
         "TurtleBot2's limits.",
         *_time_note(main),
     ]
-    header = (
-        "| case | planner | solved | time (s) | length (m) | simplified length (m) "
-        "| trajectory duration (s) |"
-    )
-    rule = "| --- | --- | --- | --- | --- | --- | --- |"
+    if costed:
+        lines[0] += " *Cost* is the objective's cost of the planner's path."
+    header = "| case | planner | solved | time (s) | length (m) |" + (" cost |" if costed else "")
+    header += " simplified length (m) | trajectory duration (s) |"
+    rule = "| --- | --- | --- | --- | --- | --- | --- |" + (" --- |" if costed else "")
     if simulated:
         lines += [
             "",
@@ -223,7 +234,8 @@ def _every_planner(main: list[PlannerRuns]) -> list[str]:
             f"| {runs.case} | {runs.planner} | {int(runs.solved().sum())}/{len(runs.solved())} "
             f"| {number(runs.median_of_solved('time'), 4)} "
             f"| {number(runs.median_of_solved('length'), 3)} "
-            f"| {number(runs.median_of_solved('simplified_length'), 3)} "
+            + (f"| {number(runs.median_of_solved('objective_cost'), 3)} " if costed else "")
+            + f"| {number(runs.median_of_solved('simplified_length'), 3)} "
             f"| {number(runs.median_of_solved('trajectory_duration'), 2)} |"
         )
         if simulated:

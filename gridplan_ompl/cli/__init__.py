@@ -1,7 +1,8 @@
 """The ``gridplan`` command line: one module per command, each adding its own subparser.
 
-A command module offers ``add_parser(commands)``, which registers the subcommand and sets
-``run`` (a function of the parsed arguments returning the exit status) as its default.
+A command module offers its ``NAME``, a one-line ``HELP`` and a ``DESCRIPTION``,
+``add_arguments(parser)``, which adds its options, and ``run(args)``, which acts on the
+parsed arguments and returns the exit status.
 The modules import only what describing their options needs, so ``gridplan --help`` and
 every command's ``--help`` start no numpy, OMPL or matplotlib: ``run`` imports those.
 """
@@ -43,7 +44,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action=_Version, help="show the version and exit")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in COMMANDS:
-        command.add_parser(commands)
+        subparser = commands.add_parser(
+            command.NAME, help=command.HELP, description=command.DESCRIPTION
+        )
+        subparser.set_defaults(run=command.run)
+        command.add_arguments(subparser)
     return parser
 
 

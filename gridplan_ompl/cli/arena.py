@@ -28,22 +28,24 @@ DEFAULT_DATABASE = Path("results/ace_lab/ace_lab.db")  # gridplan compare's defa
 SHUTDOWN_GRACE = 2
 
 
-def add_parser(commands: argparse._SubParsersAction) -> None:
-    arena = commands.add_parser(
-        "arena",
-        help="open a study's database in Planner Arena (in your browser, on this machine)",
-        description="Serve Planner Arena with the database of a gridplan compare study on "
-        f"http://{HOST}:PORT until Ctrl-C. Needs Planner Arena: pip install plannerarena.",
-    )
-    arena.set_defaults(run=run)
-    arena.add_argument(
+NAME = "arena"
+HELP = "open a study's database in Planner Arena (in your browser, on this machine)"
+DESCRIPTION = (
+    "Serve Planner Arena with the database of a gridplan compare study on "
+    f"http://{HOST}:PORT until Ctrl-C. Needs Planner Arena: pip install plannerarena."
+)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``gridplan arena``."""
+    parser.add_argument(
         "database",
         nargs="?",
         type=Path,
         default=DEFAULT_DATABASE,
         help="the study's .db file (default: %(default)s)",
     )
-    arena.add_argument(
+    parser.add_argument(
         "--port", type=int, default=DEFAULT_PORT, help=f"port on {HOST} (default: %(default)s)"
     )
 

@@ -8,9 +8,11 @@ from pathlib import Path
 
 from .options import (
     add_cluster_options,
+    add_objective_options,
     add_seed_option,
     add_world_options,
     cluster_option,
+    objective_option,
     output_folder,
 )
 
@@ -22,29 +24,31 @@ def _names(text: str) -> tuple[str, ...]:
     return tuple(name.strip() for name in text.split(",") if name.strip())
 
 
-def add_parser(commands: argparse._SubParsersAction) -> None:
+NAME = "compare"
+HELP = "benchmark the grid planners against OMPL's planners on the lab or any world"
+DESCRIPTION = (
+    "Run every planner on every case with ompl.tools.Benchmark and write "
+    "OMPL logs, a Planner Arena database, table1.md and PNG figures to OUT/NAME."
+)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``gridplan compare``."""
     from ..benchmark import DEFAULT_CASES, DEFAULT_PLANNERS, MAX_DEFAULT_CASES, StudyConfig
 
     defaults = StudyConfig()
-    compare = commands.add_parser(
-        "compare",
-        help="benchmark the grid planners against OMPL's planners on the lab or any world",
-        description="Run every planner on every case with ompl.tools.Benchmark and write "
-        "OMPL logs, a Planner Arena database, table1.md and PNG figures to OUT/NAME.",
-    )
-    compare.set_defaults(run=run)
-    compare.add_argument(
+    parser.add_argument(
         "--name",
         help="study name (default: the world's name: its file's stem, or its folder's name "
         "when the stem is map, world or scene; ace_lab for the lab)",
     )
     add_world_options(
-        compare,
+        parser,
         "scenario file of the cases: YAML (name: {start: [x, y], goal: [x, y]}) or a "
         "MovingAI .scen (default: scenarios.yaml beside the world file, or X.map.scen "
         "beside X.map; a world without one needs --scenarios or --random-queries)",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--random-queries",
         type=int,
         default=None,
@@ -54,77 +58,78 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "scenarios.yaml",
     )
     add_seed_option(
-        compare,
+        parser,
         "the random queries and OMPL's random numbers (sampling planners, path simplification)",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--cases",
         type=_names,
         default=None,
         help=f"comma-separated scenario names (default: {','.join(DEFAULT_CASES)} on the "
         f"lab, every scenario of another world's file if it has at most {MAX_DEFAULT_CASES})",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--planners",
         type=_names,
         default=DEFAULT_PLANNERS,
         help=f"comma-separated planners (default: {','.join(DEFAULT_PLANNERS)})",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--runs",
         type=int,
         default=None,
         help=f"runs per planner and case (default {defaults.runs}, quick {QUICK_RUNS})",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--time-limit",
         type=float,
         default=None,
         help=f"seconds per run (default {defaults.time_limit:g}, quick {QUICK_TIME_LIMIT:g})",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--resolution",
         type=float,
         default=None,
         help="grid cell size of the grid planners in m (default: 0.05 on a mesh, a map's "
         "own cell size)",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--out",
         type=Path,
         default=defaults.out,
         help="folder that receives the study folder (default: %(default)s)",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--quick",
         action="store_true",
         help="a short study (2 runs of 1 s each) for a first look, under a minute",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--force",
         action="store_true",
         help="replace an existing study folder (and, without --resume, start over from an "
         "unfinished study's staging folder)",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--resume",
         action="store_true",
         help="continue the unfinished study of the same options in OUT/.NAME.partial (left by "
         "Ctrl-C, a killed process, a failed task or a lost scheduler): keep the tasks it "
         "finished and run only the missing ones",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--simulate",
         action="store_true",
         help="also drive every solved run's trajectory in MuJoCo (tracking controller) and "
         "report the executed deviation and contacts in table1.md",
     )
-    compare.add_argument(
+    parser.add_argument(
         "--no-progress",
         action="store_true",
         help="do not draw the progress bar (drawn only when stderr is a terminal)",
     )
-    add_cluster_options(compare, "the study, one task per planner and experiment")
+    add_objective_options(parser, "the planners")
+    add_cluster_options(parser, "the study, one task per planner and experiment")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -154,6 +159,8 @@ def run(args: argparse.Namespace) -> int:
         random_queries=args.random_queries,
         seed=args.seed,
         resume=args.resume,
+        objective=objective_option(args),
+        weight=args.weight,
     )
     started = time.perf_counter()
     result = run_study(config, show_progress=not args.no_progress, cluster=cluster)

@@ -13,31 +13,32 @@ from .options import (
     output_folder,
 )
 
+NAME = "export-gazebo"
+HELP = "write a Gazebo world with the robot at a trajectory's start, and its commands"
+DESCRIPTION = (
+    "Write into OUT a Gazebo (SDF) world holding the world the trajectory "
+    "was planned in (the lab unless --world: a mesh world as a static mesh model, an "
+    "occupancy map's blocked cells as walls --wall-height high) and the robot at the "
+    "first pose of TRAJECTORY (a CSV file of Trajectory.to_csv), the world's mesh, a "
+    "copy of the robot's URDF, and commands.csv: the trajectory's timed body and wheel "
+    "velocity commands."
+)
 
-def add_parser(commands: argparse._SubParsersAction) -> None:
-    export = commands.add_parser(
-        "export-gazebo",
-        help="write a Gazebo world with the robot at a trajectory's start, and its commands",
-        description="Write into OUT a Gazebo (SDF) world holding the world the trajectory "
-        "was planned in (the lab unless --world: a mesh world as a static mesh model, an "
-        "occupancy map's blocked cells as walls --wall-height high) and the robot at the "
-        "first pose of TRAJECTORY (a CSV file of Trajectory.to_csv), the world's mesh, a "
-        "copy of the robot's URDF, and commands.csv: the trajectory's timed body and wheel "
-        "velocity commands.",
-    )
-    export.set_defaults(run=run)
-    export.add_argument(
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``gridplan export-gazebo``."""
+    parser.add_argument(
         "--trajectory", type=Path, required=True, help="trajectory CSV from Trajectory.to_csv"
     )
-    export.add_argument("--out", type=Path, required=True, help="folder to write")
-    export.add_argument("--world", type=Path, default=None, metavar="FILE", help=WORLD_HELP)
-    export.add_argument(
+    parser.add_argument("--out", type=Path, required=True, help="folder to write")
+    parser.add_argument("--world", type=Path, default=None, metavar="FILE", help=WORLD_HELP)
+    parser.add_argument(
         "--allow-unknown",
         action="store_true",
         help="a ROS map's unknown cells are free, not walls (as the trajectory was planned)",
     )
-    add_map_topic_option(export)
-    export.add_argument(
+    add_map_topic_option(parser)
+    parser.add_argument(
         "--wall-height",
         type=float,
         default=None,
@@ -45,14 +46,14 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="height in m of the walls an occupancy map's blocked cells become (default: "
         "2, occupancy_mesh's)",
     )
-    add_name_option(export, "the Gazebo world and its obstacles' model")
-    export.add_argument(
+    add_name_option(parser, "the Gazebo world and its obstacles' model")
+    parser.add_argument(
         "--robot",
         type=Path,
         default=None,
         help="URDF file the trajectory was planned for (default: the shipped TurtleBot2)",
     )
-    export.add_argument("--force", action="store_true", help="replace an existing OUT folder")
+    parser.add_argument("--force", action="store_true", help="replace an existing OUT folder")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -35,28 +35,28 @@ CSV_COLUMNS = (
 )  # fmt: skip
 
 
-def add_parser(commands: argparse._SubParsersAction) -> None:
-    movingai = commands.add_parser(
-        "movingai",
-        help="run every query of a MovingAI .scen file and compare with its optimal lengths",
-        description="Plan every query of a MovingAI scenario file on its map (unit cells, "
-        "x = column, y = row from the top-left cell, a point robot, no corner cutting) and "
-        "report how many path lengths match the published optimal length, the mismatches, "
-        "and the time per query. A length matches when |ours - published| is at most the "
-        "tolerance of the file's own precision, stated in the report: half a unit in the "
-        "last printed digit, plus the most the generator's sum can be off (files of fixed "
-        "decimals, the city maps: double precision with sqrt(2) taken as 1.414213562, "
-        "3.7e-10 short per diagonal; %g files, the dao maps: a float32 running sum, off "
-        "by at most 2^-24 x L (L + 1) / 2 on a path of length L), plus the most our own "
-        "float64 sum can be: at most 1.1e-7 on the city map Boston_0_256, 1e-3 on the dao "
-        "map den312d, below 0.172 (three straight moves for two diagonals) on paths up "
-        "to 2,360 long. Exits with status 0 only when every query matches.",
-    )
-    movingai.set_defaults(run=run)
-    movingai.add_argument(
-        "scenarios", type=Path, metavar="FILE.scen", help="MovingAI scenario file"
-    )
-    movingai.add_argument(
+NAME = "movingai"
+HELP = "run every query of a MovingAI .scen file and compare with its optimal lengths"
+DESCRIPTION = (
+    "Plan every query of a MovingAI scenario file on its map (unit cells, "
+    "x = column, y = row from the top-left cell, a point robot, no corner cutting) and "
+    "report how many path lengths match the published optimal length, the mismatches, "
+    "and the time per query. A length matches when |ours - published| is at most the "
+    "tolerance of the file's own precision, stated in the report: half a unit in the "
+    "last printed digit, plus the most the generator's sum can be off (files of fixed "
+    "decimals, the city maps: double precision with sqrt(2) taken as 1.414213562, "
+    "3.7e-10 short per diagonal; %g files, the dao maps: a float32 running sum, off "
+    "by at most 2^-24 x L (L + 1) / 2 on a path of length L), plus the most our own "
+    "float64 sum can be: at most 1.1e-7 on the city map Boston_0_256, 1e-3 on the dao "
+    "map den312d, below 0.172 (three straight moves for two diagonals) on paths up "
+    "to 2,360 long. Exits with status 0 only when every query matches."
+)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``gridplan movingai``."""
+    parser.add_argument("scenarios", type=Path, metavar="FILE.scen", help="MovingAI scenario file")
+    parser.add_argument(
         "--map",
         type=Path,
         default=None,
@@ -64,15 +64,15 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="the map (default: X.map beside X.map.scen, else the map the queries name, "
         "looked up beside the scenario file)",
     )
-    add_planner_option(movingai, DEFAULT_PLANNER)
-    movingai.add_argument(
+    add_planner_option(parser, DEFAULT_PLANNER)
+    parser.add_argument(
         "--time-limit",
         type=float,
         default=DEFAULT_TIME_LIMIT,
         metavar="S",
         help="seconds each query may take (default: %(default)g)",
     )
-    movingai.add_argument(
+    parser.add_argument(
         "--out",
         type=Path,
         default=None,
@@ -81,15 +81,15 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         f"file: {', '.join(CSV_COLUMNS)}); the results are kept in .FILE.csv.partial beside "
         "it as they arrive, for --resume",
     )
-    movingai.add_argument(
+    parser.add_argument(
         "--resume",
         action="store_true",
         help="continue the unfinished run of the same options for --out (left by Ctrl-C, a "
         "killed process, a failed task or a lost scheduler): keep the queries it solved and "
         "solve only the others",
     )
-    add_seed_option(movingai, "OMPL's random numbers (a sampling planner's)")
-    add_cluster_options(movingai, f"the queries, in contiguous chunks of {CHUNK_QUERIES}")
+    add_seed_option(parser, "OMPL's random numbers (a sampling planner's)")
+    add_cluster_options(parser, f"the queries, in contiguous chunks of {CHUNK_QUERIES}")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -14,13 +14,15 @@ from typing import TYPE_CHECKING
 from ..checks import DEFAULT_SEED, Point, point
 from ..constants import ALLOWED_FAILURES, BAG_STORAGES
 from ..errors import GridplanInputError
-from ..planners.registry import planner_names
+from ..planners.registry import ObjectiveChoice, planner_names, weighted_planners
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from ..export.rosbag import BagRun
+    from ..robot import Robot
     from ..runs.cluster import Cluster
+    from ..runs.queries import QuerySolver
     from ..world import World
 
 FIGURE_DPI = 120
@@ -143,6 +145,34 @@ def add_planner_option(parser: argparse.ArgumentParser, default: str) -> None:
         metavar="NAME",
         help=f"one of {', '.join(planner_names())} (default: %(default)s)",
     )
+
+
+def add_objective_options(parser: argparse.ArgumentParser, planners: str) -> None:
+    """``--objective`` and ``--weight``: what the planners optimise, how greedily."""
+    parser.add_argument(
+        "--objective",
+        default="length",
+        metavar="NAME",
+        help="what the planners optimise: length (path length) or clearance[:RADIUS,SCALE], "
+        "a cost that rises near obstacles as Nav2's inflation layer's (RADIUS its inflation "
+        f"radius in m, default {ObjectiveChoice().inflation_radius:g}; SCALE its cost scaling "
+        f"factor in 1/m, default {ObjectiveChoice().cost_scaling_factor:g}; e.g. "
+        "clearance:0.6,3.0), which OMPL's planners optimise too (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--weight",
+        type=float,
+        default=1.0,
+        metavar="W",
+        help=f"heuristic weight (>= 1) of {planners} that take one "
+        f"({', '.join(weighted_planners())}): a path costs at most W times the optimum, "
+        "found with fewer expanded nodes (default: %(default)g, optimal)",
+    )
+
+
+def objective_option(args: argparse.Namespace) -> ObjectiveChoice:
+    """The objective ``--objective`` names (GridplanInputError for another)."""
+    return ObjectiveChoice.parse(args.objective)
 
 
 def add_cluster_options(parser: argparse.ArgumentParser, work: str) -> None:
@@ -292,6 +322,34 @@ def query_points(args: argparse.Namespace, world: World) -> tuple[Point, Point]:
     if start is None or goal is None:
         raise GridplanInputError("give --start X,Y and --goal X,Y, or --case NAME")
     return start, goal
+
+
+def query_solver(
+    args: argparse.Namespace,
+    world: World,
+    robot: Robot,
+    resolution: float,
+    time_limit: float,
+    safety_margin: float = 0.0,
+) -> tuple[QuerySolver, Point, Point]:
+    """The query of ``--start``/``--goal``/``--case`` and a solver for it: ``--planner``
+    with ``--weight``, optimising ``--objective``."""
+    from ..runs.queries import QuerySolver
+
+    start, goal = query_points(args, world)
+    solver = QuerySolver(
+        world,
+        robot,
+        args.planner,
+        resolution,
+        time_limit,
+        start,
+        goal,
+        safety_margin=safety_margin,
+        objective=objective_option(args),
+        weight=args.weight,
+    )
+    return solver, start, goal
 
 
 # Options whose value is a point, which may start with a minus sign.

@@ -11,6 +11,7 @@ from .options import (
     FIGURE_DPI,
     add_bag_options,
     add_map_topic_option,
+    add_objective_options,
     add_planner_option,
     add_query_options,
     add_seed_option,
@@ -19,7 +20,7 @@ from .options import (
     describe_world,
     load_world_option,
     output_folder,
-    query_points,
+    query_solver,
     write_bag_option,
 )
 
@@ -27,13 +28,10 @@ if TYPE_CHECKING:
     import numpy as np
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
-    from ompl import base as ob
 
     from ..checks import Point
     from ..planners import GridPlanner
-    from ..robot import Robot
-    from ..runs.queries import QueryResult
-    from ..world import World
+    from ..runs.queries import QueryResult, QuerySolver
 
 DEFAULT_PLANNER = "JumpAStar"
 DEFAULT_TIME_LIMIT = 10.0
@@ -43,41 +41,44 @@ OUT_FIX = "choose another --out or pass --force"
 EXPANDED_COLOUR = (1.0, 0.55, 0.0, 0.45)  # translucent orange
 
 
-def add_parser(commands: argparse._SubParsersAction) -> None:
-    plan = commands.add_parser(
-        "plan",
-        help="plan one query on any world and write its path, trajectory and picture",
-        description="Plan from --start to --goal (or the scenario --case) on the world and "
-        "write OUT/path.csv (the planner's path, header x,y, to 0.1 mm), OUT/trajectory.csv "
-        "(the smooth TOPP-RA trajectory along the simplified path, a sample every 10 ms, the "
-        "seed in its header) and OUT/plan.png (floor plan, robot footprint at start and "
-        "goal, path, expanded cells). Nothing is written unless the planner finds a path.",
-    )
-    plan.set_defaults(run=run)
-    add_query_options(plan)
+NAME = "plan"
+HELP = "plan one query on any world and write its path, trajectory and picture"
+DESCRIPTION = (
+    "Plan from --start to --goal (or the scenario --case) on the world and "
+    "write OUT/path.csv (the planner's path, header x,y, to 0.1 mm), OUT/trajectory.csv "
+    "(the smooth TOPP-RA trajectory along the simplified path, a sample every 10 ms, the "
+    "seed in its header) and OUT/plan.png (floor plan, robot footprint at start and "
+    "goal, path, expanded cells). Nothing is written unless the planner finds a path."
+)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``gridplan plan``."""
+    add_query_options(parser)
     add_world_options(
-        plan,
+        parser,
         "scenario file for --case: YAML (name: {start: [x, y], goal: [x, y]}) or a "
         "MovingAI .scen (default: scenarios.yaml beside the world file, or X.map.scen "
         "beside X.map)",
     )
-    add_map_topic_option(plan)
-    add_planner_option(plan, DEFAULT_PLANNER)
-    plan.add_argument(
+    add_map_topic_option(parser)
+    add_planner_option(parser, DEFAULT_PLANNER)
+    add_objective_options(parser, "the planner, if it is one")
+    parser.add_argument(
         "--resolution",
         type=float,
         default=None,
         help="grid cell size of the grid planners in m (default: a map's own cell "
         "size, 0.05 on a mesh)",
     )
-    plan.add_argument(
+    parser.add_argument(
         "--time-limit",
         type=float,
         default=DEFAULT_TIME_LIMIT,
         metavar="S",
         help="seconds the planner may take (default: %(default)g)",
     )
-    plan.add_argument(
+    parser.add_argument(
         "--out",
         type=Path,
         default=DEFAULT_OUT,
@@ -85,11 +86,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="folder to write path.csv, trajectory.csv and plan.png into; it must not exist "
         "yet unless --force (default: %(default)s)",
     )
-    plan.add_argument(
+    parser.add_argument(
         "--force", action="store_true", help="replace an existing --out folder (and --bag)"
     )
-    add_bag_options(plan)
-    add_seed_option(plan, "OMPL's random numbers (the path simplification, a sampling planner)")
+    add_bag_options(parser)
+    add_seed_option(parser, "OMPL's random numbers (the path simplification, a sampling planner)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -99,9 +100,7 @@ def run(args: argparse.Namespace) -> int:
     from ..planners import GridPlanner
     from ..problem import seed_ompl
     from ..robot import load_robot
-    from ..runs.queries import QuerySolver
     from ..runs.staging import staged_folder
-    from ..trajectory import time_parameterize
     from ..trajectory.inputs import path_points
     from ..trajectory.samples import write_columns
     from ..world import default_resolution
@@ -113,14 +112,15 @@ def run(args: argparse.Namespace) -> int:
         raise GridplanInputError(f"folder {args.out} already exists; {OUT_FIX}")
     check_bag_option(args)
     world = load_world_option(args)
-    start, goal = query_points(args, world)
     robot = load_robot()
     resolution = args.resolution if args.resolution is not None else default_resolution(world)
-    solver = QuerySolver(world, robot, args.planner, resolution, args.time_limit, start, goal)
+    solver, start, goal = query_solver(args, world, robot, resolution, args.time_limit)
     grid = f" on a {resolution:g} m grid" if isinstance(solver.planner, GridPlanner) else ""
+    weight = f", weight {args.weight:g}" if args.weight != 1.0 else ""
     print(f"world       {describe_world(world)}")
     print(f"query       ({start[0]:g}, {start[1]:g}) -> ({goal[0]:g}, {goal[1]:g})")
-    print(f"planner     {args.planner}{grid}, time limit {solver.time_limit:g} s")
+    print(f"planner     {args.planner}{grid}{weight}, time limit {solver.time_limit:g} s")
+    print(f"objective   {getattr(solver.objective, 'description', 'path length')}")
     result = solver.solve(start, goal)
     print(f"status      {result.status}")
     expanded = "-" if result.expanded is None else f"{result.expanded} nodes"
@@ -133,16 +133,14 @@ def run(args: argparse.Namespace) -> int:
         print("no path found: nothing written")
         return 1
     print(f"length      {result.length:.3f} m ({len(result.path)} waypoints)")
-    simplified = solver.simplified(result.path)
-    trajectory = time_parameterize(simplified, robot, mode="smooth", si=solver.si)
+    print(f"cost        {result.cost:.3f}")
+    simplified, trajectory = solver.trajectory(result.path)
     print(f"trajectory  {trajectory.duration:.2f} s (smooth TOPP-RA along the simplified path)")
     with staged_folder(args.out, args.force, OUT_FIX) as staging:
         with (staging / "path.csv").open("w") as out:
             write_columns(out, ("x", "y"), {"x": result.path[:, 0], "y": result.path[:, 1]})
         trajectory.to_csv(staging / "trajectory.csv", notes={"seed": args.seed})
-        figure = plan_figure(
-            world, robot, solver.planner, result, path_points(simplified), start, goal
-        )
+        figure = plan_figure(solver, result, path_points(simplified), start, goal)
         figure.savefig(staging / "plan.png", dpi=FIGURE_DPI)
         write_bag_option(args, BagRun(world, robot, resolution, result.path, trajectory))
     print(f"wrote       {', '.join(str(args.out / name) for name in OUTPUTS)}")
@@ -150,21 +148,22 @@ def run(args: argparse.Namespace) -> int:
 
 
 def plan_figure(
-    world: World,
-    robot: Robot,
-    planner: ob.Planner,
-    result: QueryResult,
-    simplified: np.ndarray,
-    start: Point,
-    goal: Point,
+    solver: QuerySolver, result: QueryResult, simplified: np.ndarray, start: Point, goal: Point
 ) -> Figure:
-    """The floor plan with the expanded cells, the path and the robot at start and goal."""
+    """The floor plan with the expanded cells, the objective's cost field (unless it is
+    path length), the path and the robot at start and goal."""
     import numpy as np
 
     from ..planners import GridPlanner
-    from ..world import draw_footprint, floor_plan_figure, footprint_radius
+    from ..planners.objectives import cost_field
+    from ..world import draw_cost_field, draw_footprint, floor_plan_figure, footprint_radius
+
+    world, robot, planner = solver.world, solver.robot, solver.planner
 
     title = f"{planner.getName()} on {world.name}: length {result.length:.3f}"
+    field = cost_field(solver.si, solver.objective, solver.resolution)
+    if field is not None:
+        title += f", cost {result.cost:.3f}"
     if result.expanded is not None:
         title += f", {result.expanded} expanded nodes"
     figure, ax = floor_plan_figure(
@@ -172,6 +171,8 @@ def plan_figure(
     )
     if isinstance(planner, GridPlanner):
         _draw_expanded(ax, planner)
+    if field is not None:
+        draw_cost_field(ax, *field, "cost factor (objective per metre)")
     path = result.path
     ax.plot(path[:, 0], path[:, 1], color="tab:blue", linewidth=1.6, label="path")
     ax.plot(

@@ -29,23 +29,25 @@ if TYPE_CHECKING:
 MAX_DRAWN = 20
 
 
-def add_parser(commands: argparse._SubParsersAction) -> None:
-    show = commands.add_parser(
-        "show",
-        help="draw a world's floor plan with its scenarios as a PNG",
-        description="Draw the world's floor plan (a map the way map_server places it: "
-        "origin at the lower left; a MovingAI map the way its file reads, row 0 at the "
-        "top) with each scenario's start and goal and the robot's footprint there.",
-    )
-    show.set_defaults(run=run)
+NAME = "show"
+HELP = "draw a world's floor plan with its scenarios as a PNG"
+DESCRIPTION = (
+    "Draw the world's floor plan (a map the way map_server places it: "
+    "origin at the lower left; a MovingAI map the way its file reads, row 0 at the "
+    "top) with each scenario's start and goal and the robot's footprint there."
+)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``gridplan show``."""
     add_world_options(
-        show,
+        parser,
         "scenarios to draw: YAML (name: {start: [x, y], goal: [x, y]}) or a MovingAI "
         ".scen (default: scenarios.yaml beside the world file, or X.map.scen beside X.map; "
         "none if there is neither)",
     )
-    add_map_topic_option(show)
-    show.add_argument(
+    add_map_topic_option(parser)
+    parser.add_argument(
         "--out",
         type=Path,
         default=None,
@@ -54,8 +56,8 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         f"({', '.join(FIGURE_FORMATS)}), or a folder, which gets <world name>.png "
         "(default: results/<world name>.png)",
     )
-    add_name_option(show, "the picture's title and default file")
-    show.add_argument(
+    add_name_option(parser, "the picture's title and default file")
+    parser.add_argument(
         "--queries",
         default=None,
         metavar="A:B",

@@ -9,14 +9,16 @@ from typing import TYPE_CHECKING
 from .options import (
     add_bag_options,
     add_map_topic_option,
+    add_objective_options,
     add_planner_option,
     add_query_options,
     add_seed_option,
     add_world_options,
     check_bag_option,
     load_world_option,
+    objective_option,
     output_folder,
-    query_points,
+    query_solver,
     write_bag_option,
 )
 
@@ -37,59 +39,62 @@ TIME_LIMIT = 5.0
 OUT = Path("simulation")
 
 
-def add_parser(commands: argparse._SubParsersAction) -> None:
-    simulate = commands.add_parser(
-        "simulate",
-        help="plan a query and drive the robot along its trajectory in MuJoCo",
-        description="Plan from START to GOAL (or a named case) with PLANNER, time-parameterise "
-        "the simplified path with TOPP-RA, and drive the robot of the URDF file along it in "
-        "the MuJoCo physics engine, open loop or with Kanayama's tracking controller. Writes "
-        "executed.csv (t,x,y,theta,v,omega), simulate.json (deviation from the planned path, "
-        "final errors, contacts with the world, simulated and wall time) and simulate.png to "
-        "OUT.",
-    )
-    simulate.set_defaults(run=run)
-    add_query_options(simulate)
+NAME = "simulate"
+HELP = "plan a query and drive the robot along its trajectory in MuJoCo"
+DESCRIPTION = (
+    "Plan from START to GOAL (or a named case) with PLANNER, time-parameterise "
+    "the simplified path with TOPP-RA, and drive the robot of the URDF file along it in "
+    "the MuJoCo physics engine, open loop or with Kanayama's tracking controller. Writes "
+    "executed.csv (t,x,y,theta,v,omega), simulate.json (deviation from the planned path, "
+    "final errors, contacts with the world, simulated and wall time) and simulate.png to "
+    "OUT."
+)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``gridplan simulate``."""
+    add_query_options(parser)
     add_world_options(
-        simulate,
+        parser,
         "scenario file for --case (default: scenarios.yaml beside the world file, or "
         "X.map.scen beside X.map)",
     )
-    add_map_topic_option(simulate)
-    simulate.add_argument(
+    add_map_topic_option(parser)
+    parser.add_argument(
         "--robot",
         type=Path,
         default=None,
         metavar="URDF",
         help="robot URDF file (default: the TurtleBot2)",
     )
-    add_planner_option(simulate, PLANNER)
-    simulate.add_argument(
+    add_planner_option(parser, PLANNER)
+    add_objective_options(parser, "the planner, if it is one")
+    parser.add_argument(
         "--controller",
         default=CONTROLLER,
         metavar="NAME",
         help="open-loop (the planned wheel speeds) or tracking (Kanayama et al. 1990) "
         "(default: %(default)s)",
     )
-    simulate.add_argument(
+    parser.add_argument(
         "--safety-margin",
         type=float,
         default=SAFETY_MARGIN,
         metavar="M",
         help="clearance in m the planner keeps from obstacles (default: %(default)s)",
     )
-    simulate.add_argument(
+    parser.add_argument(
         "--out",
         type=Path,
         default=OUT,
         metavar="DIR",
         help="folder to write (default: %(default)s)",
     )
-    simulate.add_argument(
+    parser.add_argument(
         "--force", action="store_true", help="replace an existing OUT folder (and --bag)"
     )
-    add_bag_options(simulate)
-    add_seed_option(simulate, "OMPL's random numbers (the path simplification, a sampling planner)")
+    add_bag_options(parser)
+    add_seed_option(parser, "OMPL's random numbers (the path simplification, a sampling planner)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -146,28 +151,24 @@ def _plan(
     was asked (for the report)."""
     from ..checks import non_negative_number
     from ..errors import GridplanInputError
-    from ..runs.queries import QuerySolver
-    from ..trajectory import time_parameterize
     from ..world import default_resolution
 
     margin = non_negative_number(args.safety_margin, "--safety-margin (m)")
-    start, goal = query_points(args, world)
     resolution = default_resolution(world)
-    solver = QuerySolver(
-        world, robot, args.planner, resolution, TIME_LIMIT, start, goal, safety_margin=margin
-    )
+    solver, start, goal = query_solver(args, world, robot, resolution, TIME_LIMIT, margin)
     result = solver.solve(start, goal)
     if not result.solved:
         closed = solver.closed_region(start, goal)
         why = f" ({closed})" if closed is not None else ""
         raise GridplanInputError(f"{args.planner} found no path: {result.status}{why}")
-    simplified = solver.simplified(result.path)
-    trajectory = time_parameterize(simplified, robot, mode="smooth", si=solver.si)
+    _, trajectory = solver.trajectory(result.path)
     query = {
         "case": args.case,
         "start": list(start),
         "goal": list(goal),
         "planner": args.planner,
+        "weight": args.weight,
+        "objective": str(objective_option(args)),
         "resolution": resolution,
         "safety_margin": margin,
         "seed": args.seed,

@@ -18,6 +18,7 @@ search, not the checker's answers.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 import traceback
@@ -156,6 +157,11 @@ class GridPlanner(ob.Planner):
             graph = self._current_graph()
             if self._builds_whole(graph):
                 self._build(graph, _never)
+                # The objective's cost field is precomputation too (a refused objective
+                # is reported by the solve).
+                if self.getProblemDefinition() is not None:
+                    with contextlib.suppress(_Stop):
+                        self._cell_cost(graph)
         except Exception as error:
             ou.OMPL_ERROR(f"{self.getName()}: setup failed: {type(error).__name__}: {error}")
         compilation.report(ou.OMPL_INFORM)

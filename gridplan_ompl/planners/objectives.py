@@ -146,9 +146,13 @@ def cell_factors(
     return factors
 
 
+# A grid and its cells' cost factors, (nx, ny), as ``cost_field`` gives them.
+CostField = tuple[GridSpec, np.ndarray]
+
+
 def cost_field(
     si: ob.SpaceInformation, objective: ob.OptimizationObjective | None, resolution: float
-) -> tuple[GridSpec, np.ndarray] | None:
+) -> CostField | None:
     """What ``objective`` costs where, to be drawn: the grid of ``resolution`` over the
     space and its cells' cost factors (``cell_factors``), (nx, ny), NaN where the robot
     cannot stand; None where the objective weighs length alone (nothing to draw)."""

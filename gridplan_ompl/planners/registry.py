@@ -151,7 +151,10 @@ class ObjectiveChoice:
             return cls(name)
         values = parameters.split(",")
         if len(values) != 2:
-            raise GridplanInputError(f"objective {text!r}: {OBJECTIVE_FIX}")
+            raise GridplanInputError(
+                f"objective {text!r}: give clearance:RADIUS,SCALE, both numbers, e.g. "
+                "clearance:0.6,3.0 (Nav2's inflation radius in m, cost scaling factor in 1/m)"
+            )
         radius, scale = (_number(value, text) for value in values)
         return cls(
             name,

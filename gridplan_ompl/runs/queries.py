@@ -36,6 +36,7 @@ from ..planners.graph import SearchGraph
 from ..planners.registry import PATH_LENGTH, ObjectiveChoice, make_planner
 from ..problem import make_setup, on_floor, seed_ompl, status_text
 from ..robot import Robot, load_robot
+from ..trajectory import Trajectory, time_parameterize
 from ..trajectory.inputs import path_points
 from ..world import MovingAIQuery, OccupancyWorld, Scenario, World, load_movingai_map
 
@@ -81,6 +82,7 @@ class QuerySolver:
     ) -> None:
         self.world = world
         self.robot = robot
+        self.resolution = resolution
         self.time_limit = positive_number(time_limit, "time limit (s)")
         self.setup = make_setup(
             start=start, goal=goal, world=world, robot=robot, safety_margin=safety_margin
@@ -173,6 +175,12 @@ class QuerySolver:
             path.append(state)
         og.PathSimplifier(self.si, None, self.objective).simplifyMax(path)
         return path
+
+    def trajectory(self, points: np.ndarray) -> tuple[og.PathGeometric, Trajectory]:
+        """The path through ``points`` simplified (``simplified``) and the smooth TOPP-RA
+        trajectory of the solver's robot along it."""
+        path = self.simplified(points)
+        return path, time_parameterize(path, self.robot, mode="smooth", si=self.si)
 
 
 def _region_at(graph: SearchGraph, labels: np.ndarray, point: Point) -> int | None:

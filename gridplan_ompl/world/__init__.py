@@ -4,6 +4,7 @@ from typing import TYPE_CHECKING, Any
 
 from .floor_plan import (
     ZOOM_MARGIN,
+    draw_cost_field,
     draw_floor_plan,
     draw_footprint,
     floor_plan_figure,
@@ -58,6 +59,7 @@ __all__ = [
     "blocked_rectangles",
     "build_ace_lab",
     "default_resolution",
+    "draw_cost_field",
     "draw_floor_plan",
     "draw_footprint",
     "first_off_floor",
