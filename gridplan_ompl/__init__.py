@@ -5,10 +5,10 @@ command does before anything else) costs nothing until one of them is asked for,
 ``gridplan --help`` needs neither numpy nor OMPL.
 """
 
-from importlib import import_module
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from .errors import GridplanInputError
+from .lazy import names_on_first_use
 
 if TYPE_CHECKING:
     from .collision import CollisionModel, FclValidityChecker
@@ -80,7 +80,4 @@ _MODULES = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    if name in _MODULES:
-        return getattr(import_module(f".{_MODULES[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = names_on_first_use(__name__, _MODULES)

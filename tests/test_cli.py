@@ -117,7 +117,7 @@ def test_help_imports_nothing_but_the_standard_library_and_the_cli(command, tmp_
     assert outside == {"gridplan_ompl"}, outside
     ours = {name for name in modules if name.startswith("gridplan_ompl.")}
     light = {"gridplan_ompl.errors", "gridplan_ompl.checks", "gridplan_ompl.constants"}
-    light |= {"gridplan_ompl.planners", "gridplan_ompl.planners.registry"}
+    light |= {"gridplan_ompl.lazy", "gridplan_ompl.planners", "gridplan_ompl.planners.registry"}
     assert ours <= light | {
         name for name in ours if name.startswith(("gridplan_ompl.cli", "gridplan_ompl.benchmark"))
     }

@@ -4,9 +4,9 @@ The study's configuration and names (``config``) import neither numpy nor OMPL; 
 loads on first use.
 """
 
-from importlib import import_module
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from ..lazy import names_on_first_use
 from .config import DEFAULT_CASES, DEFAULT_PLANNERS, MAX_DEFAULT_CASES, StudyConfig
 
 if TYPE_CHECKING:
@@ -25,7 +25,4 @@ __all__ = [
 _MODULES = {"run_benchmark": "recorder", "run_study": "study"}
 
 
-def __getattr__(name: str) -> Any:
-    if name in _MODULES:
-        return getattr(import_module(f".{_MODULES[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = names_on_first_use(__name__, _MODULES)

@@ -35,6 +35,7 @@ WORLD_HELP = (
     "last OccupancyGrid on --map-topic); default: the shipped ACE lab"
 )
 BAG_FIX = "choose another --bag or pass --force"
+OUT_FIX = "choose another --out or pass --force"
 
 
 def add_name_option(parser: argparse.ArgumentParser, named: str) -> None:
@@ -276,6 +277,55 @@ def save_figure(figure: Figure, path: Path, dpi: int = FIGURE_DPI) -> None:
 
     with staged_file(path) as staging:
         figure.savefig(staging, dpi=dpi, format=path.suffix.lower().lstrip("."))
+
+
+def add_query_run_options(parser: argparse.ArgumentParser, planner: str) -> None:
+    """What a command planning one query takes: the query, the world (its scenario file
+    and map topic), ``--planner`` (default ``planner``), ``--objective`` and ``--weight``."""
+    add_query_options(parser)
+    add_world_options(
+        parser,
+        "scenario file for --case: YAML (name: {start: [x, y], goal: [x, y]}) or a "
+        "MovingAI .scen (default: scenarios.yaml beside the world file, or X.map.scen "
+        "beside X.map)",
+    )
+    add_map_topic_option(parser)
+    add_planner_option(parser, planner)
+    add_objective_options(parser, "the planner, if it is one")
+
+
+def add_run_output_options(parser: argparse.ArgumentParser, out: Path, writes: str) -> None:
+    """``--out DIR`` (default ``out``; the folder holds ``writes``), ``--force``, the
+    ``--bag`` options and ``--seed``: what a command planning one query writes."""
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=out,
+        metavar="DIR",
+        help=f"folder to write {writes} into; it must not exist yet unless --force "
+        "(default: %(default)s)",
+    )
+    parser.add_argument(
+        "--force", action="store_true", help="replace an existing --out folder (and --bag)"
+    )
+    add_bag_options(parser)
+    add_seed_option(parser, "OMPL's random numbers (the path simplification, a sampling planner)")
+
+
+def begin_query_run(args: argparse.Namespace, writes: str) -> None:
+    """Before a command planning one query starts: OMPL's log cut to errors, its random
+    numbers seeded with ``--seed``, and ``--out`` (to hold ``writes``) and ``--bag``
+    refused now if they are to be, not after the planning."""
+    from ompl import util as ou
+
+    from ..problem import seed_ompl
+
+    ou.setLogLevel(ou.LOG_ERROR)
+    seed_ompl(args.seed)
+    output_folder(args.out, writes)
+    if args.out.exists() and not args.force:
+        raise GridplanInputError(f"folder {args.out} already exists; {OUT_FIX}")
+    check_bag_option(args)
 
 
 def add_query_options(parser: argparse.ArgumentParser) -> None:

@@ -6,20 +6,14 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..errors import GridplanInputError
 from .options import (
     FIGURE_DPI,
-    add_bag_options,
-    add_map_topic_option,
-    add_objective_options,
-    add_planner_option,
-    add_query_options,
-    add_seed_option,
-    add_world_options,
-    check_bag_option,
+    OUT_FIX,
+    add_query_run_options,
+    add_run_output_options,
+    begin_query_run,
     describe_world,
     load_world_option,
-    output_folder,
     query_solver,
     write_bag_option,
 )
@@ -37,7 +31,6 @@ DEFAULT_PLANNER = "JumpAStar"
 DEFAULT_TIME_LIMIT = 10.0
 DEFAULT_OUT = Path("results/plan")
 OUTPUTS = ("path.csv", "trajectory.csv", "plan.png")
-OUT_FIX = "choose another --out or pass --force"
 EXPANDED_COLOUR = (1.0, 0.55, 0.0, 0.45)  # translucent orange
 
 
@@ -54,16 +47,7 @@ DESCRIPTION = (
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``gridplan plan``."""
-    add_query_options(parser)
-    add_world_options(
-        parser,
-        "scenario file for --case: YAML (name: {start: [x, y], goal: [x, y]}) or a "
-        "MovingAI .scen (default: scenarios.yaml beside the world file, or X.map.scen "
-        "beside X.map)",
-    )
-    add_map_topic_option(parser)
-    add_planner_option(parser, DEFAULT_PLANNER)
-    add_objective_options(parser, "the planner, if it is one")
+    add_query_run_options(parser, DEFAULT_PLANNER)
     parser.add_argument(
         "--resolution",
         type=float,
@@ -78,39 +62,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help="seconds the planner may take (default: %(default)g)",
     )
-    parser.add_argument(
-        "--out",
-        type=Path,
-        default=DEFAULT_OUT,
-        metavar="DIR",
-        help="folder to write path.csv, trajectory.csv and plan.png into; it must not exist "
-        "yet unless --force (default: %(default)s)",
-    )
-    parser.add_argument(
-        "--force", action="store_true", help="replace an existing --out folder (and --bag)"
-    )
-    add_bag_options(parser)
-    add_seed_option(parser, "OMPL's random numbers (the path simplification, a sampling planner)")
+    add_run_output_options(parser, DEFAULT_OUT, ", ".join(OUTPUTS))
 
 
 def run(args: argparse.Namespace) -> int:
-    from ompl import util as ou
-
     from ..export.rosbag import BagRun
     from ..planners import GridPlanner
-    from ..problem import seed_ompl
     from ..robot import load_robot
     from ..runs.staging import staged_folder
     from ..trajectory.inputs import path_points
     from ..trajectory.samples import write_columns
     from ..world import default_resolution
 
-    ou.setLogLevel(ou.LOG_ERROR)
-    seed_ompl(args.seed)
-    output_folder(args.out, ", ".join(OUTPUTS))
-    if args.out.exists() and not args.force:  # before planning, not after it
-        raise GridplanInputError(f"folder {args.out} already exists; {OUT_FIX}")
-    check_bag_option(args)
+    begin_query_run(args, ", ".join(OUTPUTS))
     world = load_world_option(args)
     robot = load_robot()
     resolution = args.resolution if args.resolution is not None else default_resolution(world)

@@ -7,17 +7,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .options import (
-    add_bag_options,
-    add_map_topic_option,
-    add_objective_options,
-    add_planner_option,
-    add_query_options,
-    add_seed_option,
-    add_world_options,
-    check_bag_option,
+    OUT_FIX,
+    add_query_run_options,
+    add_run_output_options,
+    begin_query_run,
     load_world_option,
     objective_option,
-    output_folder,
     query_solver,
     write_bag_option,
 )
@@ -37,6 +32,7 @@ CONTROLLER = "tracking"
 SAFETY_MARGIN = 0.05
 TIME_LIMIT = 5.0
 OUT = Path("simulation")
+OUTPUTS = "executed.csv, simulate.json and simulate.png"
 
 
 NAME = "simulate"
@@ -53,13 +49,7 @@ DESCRIPTION = (
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``gridplan simulate``."""
-    add_query_options(parser)
-    add_world_options(
-        parser,
-        "scenario file for --case (default: scenarios.yaml beside the world file, or "
-        "X.map.scen beside X.map)",
-    )
-    add_map_topic_option(parser)
+    add_query_run_options(parser, PLANNER)
     parser.add_argument(
         "--robot",
         type=Path,
@@ -67,8 +57,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="URDF",
         help="robot URDF file (default: the TurtleBot2)",
     )
-    add_planner_option(parser, PLANNER)
-    add_objective_options(parser, "the planner, if it is one")
     parser.add_argument(
         "--controller",
         default=CONTROLLER,
@@ -83,38 +71,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="M",
         help="clearance in m the planner keeps from obstacles (default: %(default)s)",
     )
-    parser.add_argument(
-        "--out",
-        type=Path,
-        default=OUT,
-        metavar="DIR",
-        help="folder to write (default: %(default)s)",
-    )
-    parser.add_argument(
-        "--force", action="store_true", help="replace an existing OUT folder (and --bag)"
-    )
-    add_bag_options(parser)
-    add_seed_option(parser, "OMPL's random numbers (the path simplification, a sampling planner)")
+    add_run_output_options(parser, OUT, OUTPUTS)
 
 
 def run(args: argparse.Namespace) -> int:
-    from ompl import util as ou
-
     from ..export.rosbag import BagRun
-    from ..problem import seed_ompl
     from ..robot import load_robot
     from ..runs.staging import staged_folder
     from ..simulation import build_model, planned_clearance, simulate_trajectory
     from ..simulation.controllers import controller_named
     from ..simulation.outputs import write_outputs
 
-    ou.setLogLevel(ou.LOG_ERROR)
-    seed_ompl(args.seed)
-    output_folder(args.out, "executed.csv, simulate.json, simulate.png")
+    begin_query_run(args, OUTPUTS)
     controller_named(args.controller)  # refused before the planning starts
-    check_bag_option(args)
-    # Staged first, so an existing OUT is refused before the planning starts.
-    with staged_folder(args.out, args.force, "choose another --out or pass --force") as staging:
+    with staged_folder(args.out, args.force, OUT_FIX) as staging:
         world = load_world_option(args)
         robot = load_robot(args.robot)
         scene = build_model(world, robot)

@@ -1,8 +1,10 @@
 """OMPL state validity checkers backed by a validity model (FCL, or the occupancy disk test).
 
-A model answers ``is_valid(x, y)``, ``are_valid(points)`` and
-``interior_motions_valid(starts, ends, segments)``; the checker hands OMPL's per-state
-query to the first and offers the other two as the batch queries of ``batch_validity``.
+A model answers ``is_valid(x, y)``, ``are_valid(points)``,
+``interior_motions_valid(starts, ends, segments)``, ``free_radii(points)`` and
+``clearance(x, y)`` / ``clearances(points, up_to)``; the checker hands OMPL's per-state
+queries (``isValid``, ``clearance``) to the model and offers the others as the batch
+queries of ``batch_validity``.
 Its ``content_digest`` names everything the answers depend on, so that a grid built from
 them can be kept on disk (``grid/cache.py``).
 """
@@ -29,6 +31,12 @@ class ValidityModel(Protocol):
         self, starts: np.ndarray, ends: np.ndarray, segments: int
     ) -> np.ndarray: ...
 
+    def free_radii(self, points: np.ndarray) -> np.ndarray: ...
+
+    def clearance(self, x: float, y: float) -> float: ...
+
+    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray: ...
+
 
 class ModelValidityChecker(ob.StateValidityChecker):
     """Valid states are the ones ``model`` accepts; its batch answers equal ``isValid``'s
@@ -52,6 +60,15 @@ class ModelValidityChecker(ob.StateValidityChecker):
     ) -> np.ndarray:
         return self.model.interior_motions_valid(starts, ends, segments)
 
+    def free_radii(self, points: np.ndarray) -> np.ndarray:
+        return self.model.free_radii(points)
+
+    def clearance(self, state: ob.State) -> float:
+        return self.model.clearance(state[0], state[1])
+
+    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
+        return self.model.clearances(points, up_to)
+
 
 class FclValidityChecker(ModelValidityChecker):
     """Valid states place the robot cylinder free of the world's surfaces and solids;
@@ -63,12 +80,3 @@ class FclValidityChecker(ModelValidityChecker):
 
     def __init__(self, si: ob.SpaceInformation, model: CollisionModel) -> None:
         super().__init__(si, model)
-
-    def free_radii(self, points: np.ndarray) -> np.ndarray:
-        return self.model.free_radii(points)
-
-    def clearance(self, state: ob.State) -> float:
-        return self.model.clearance(state[0], state[1])
-
-    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
-        return self.model.clearances(points, up_to)

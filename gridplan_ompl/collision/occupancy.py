@@ -153,15 +153,6 @@ class OccupancyValidityChecker(ModelValidityChecker):
     def __init__(self, si: ob.SpaceInformation, model: OccupancyDiskModel) -> None:
         super().__init__(si, model)
 
-    def free_radii(self, points: np.ndarray) -> np.ndarray:
-        return self.model.free_radii(points)
-
-    def clearance(self, state: ob.State) -> float:
-        return self.model.clearance(state[0], state[1])
-
-    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
-        return self.model.clearances(points, up_to)
-
 
 def _clearance_cells(grid: OccupancyGrid) -> np.ndarray:
     """(nx, ny) distance in cells from each cell's centre to the nearest blocked cell's
@@ -491,6 +482,14 @@ def _free_radius(x, y, blocked, clearance, x0, y0, resolution, radius, beyond_bl
     # The nearest blocked square's centre is ``cells`` cells from the cell's; one nearer
     # the point is at most 1.5 diagonals farther.
     window = math.ceil(cells) + 3
+    nearest = _nearest_blocked(x, y, i, j, window, blocked, x0, y0, resolution, beyond_blocked)
+    return max(0.0, nearest - radius - slack)
+
+
+@numba.njit(cache=True)
+def _nearest_blocked(x, y, i, j, window, blocked, x0, y0, resolution, beyond_blocked):
+    """The distance from (x, y) to the nearest blocked square among the cells within
+    ``window`` cells of cell (i, j) (inf if none is)."""
     nearest = np.inf
     for a in range(i - window, i + window + 1):
         dx = _gap(x, x0 + a * resolution, x0 + (a + 1) * resolution)
@@ -498,7 +497,7 @@ def _free_radius(x, y, blocked, clearance, x0, y0, resolution, radius, beyond_bl
             if _blocked_at(blocked, a, b, beyond_blocked):
                 dy = _gap(y, y0 + b * resolution, y0 + (b + 1) * resolution)
                 nearest = min(nearest, math.sqrt(dx * dx + dy * dy))
-    return max(0.0, nearest - radius - slack)
+    return nearest
 
 
 @numba.njit(cache=True)
@@ -525,12 +524,6 @@ def _clearances(points, up_to, blocked, clearance, x0, y0, resolution, radius, b
         reach = min(cells + 3.0, (up_to + radius) / resolution + 3.0)
         # Off the grid, the blocked cells are on it or in its ring beyond.
         window = math.ceil(min(reach, max(blocked.shape) + abs(i) + abs(j) + 3.0))
-        nearest = np.inf
-        for a in range(i - window, i + window + 1):
-            dx = _gap(x, x0 + a * resolution, x0 + (a + 1) * resolution)
-            for b in range(j - window, j + window + 1):
-                if _blocked_at(blocked, a, b, beyond_blocked):
-                    dy = _gap(y, y0 + b * resolution, y0 + (b + 1) * resolution)
-                    nearest = min(nearest, math.sqrt(dx * dx + dy * dy))
+        nearest = _nearest_blocked(x, y, i, j, window, blocked, x0, y0, resolution, beyond_blocked)
         out[k] = max(0.0, min(nearest - radius, max(up_to, lower_bound)))
     return out

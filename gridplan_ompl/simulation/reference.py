@@ -15,7 +15,20 @@ SAMPLE_STEP = 1e-3
 
 
 @dataclass(frozen=True)
-class Reference:
+class PoseTrack:
+    """A robot's pose at instants ``t`` (s), (m, rad, heading unwrapped), with its forward
+    speed v (m/s) and yaw rate omega (rad/s): what a run plans and what it executes."""
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+    v: np.ndarray
+    omega: np.ndarray
+
+
+@dataclass(frozen=True)
+class Reference(PoseTrack):
     """The trajectory at the control instants ``t[k] = k * period`` (s), held at its last
     (resting) state after its end.
 
@@ -25,15 +38,9 @@ class Reference:
     (and turns the wheels) as far as the plan does over it, to second order.
     """
 
-    period: float
-    t: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    theta: np.ndarray
-    v: np.ndarray
-    omega: np.ndarray
     wheel_left: np.ndarray
     wheel_right: np.ndarray
+    period: float
 
 
 def reference_from(trajectory: Trajectory, period: float, settle: float) -> Reference:

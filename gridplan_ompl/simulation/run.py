@@ -17,7 +17,7 @@ import numpy as np
 
 from .controllers import Controller
 from .model import SimulationModel
-from .reference import Reference
+from .reference import PoseTrack, Reference
 
 
 @dataclass(frozen=True)
@@ -34,17 +34,10 @@ class Contact:
 
 
 @dataclass(frozen=True)
-class ExecutedRun:
-    """The robot's state at each control instant ``t`` (s): pose (m, rad, heading
-    unwrapped), forward speed v (m/s) and yaw rate omega (rad/s); the contacts with
-    obstacles; the simulated and wall-clock time of the run (s)."""
+class ExecutedRun(PoseTrack):
+    """The robot's state at each control instant (a PoseTrack), the contacts with
+    obstacles, and the simulated and wall-clock time of the run (s)."""
 
-    t: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    theta: np.ndarray
-    v: np.ndarray
-    omega: np.ndarray
     contacts: list[Contact]
     simulated_time: float
     wall_time: float
