@@ -63,7 +63,7 @@ from .config import DEFAULT_CASES, MAX_DEFAULT_CASES, StudyConfig
 from .distributed import run_on_cluster
 from .figures import write_figures
 from .interrupts import DeferredInterrupt
-from .logs import merge_logs
+from .logs import merge_logs, with_status_names
 from .paper import PAPER_PLANNERS, paper_resolution
 from .recorder import ExecutedRun, PlannerEvent, RunRecorder, merged_recorder, run_benchmark
 from .table import write_table
@@ -421,7 +421,8 @@ def _saved(
             key=lambda part: experiment.planners.index(part.experiment.planners[0]),
         )
         log = staging / _log_name(study, experiment)
-        log.write_text(merge_logs([part.log for part in own]))
+        # Named statuses: Planner Arena would show OMPL's "Unknown status" for INFEASIBLE.
+        log.write_text(with_status_names(merge_logs([part.log for part in own])))
         logs.append(log)
         if not experiment.paper_grid:
             recorders[experiment.case.name] = merged_recorder([part.recorder for part in own])
