@@ -80,3 +80,10 @@ plugins:
             heading_level: 2
             filters: ["!^_"]
             show_if_no_docstring: true
+
+# Every broken link or anchor fails the strict build.
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn

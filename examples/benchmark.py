@@ -14,6 +14,7 @@ from gridplan_ompl import GridAStar, JumpAStar, ModifiedAStar, load_robot, make_
 from gridplan_ompl.benchmark import run_benchmark
 
 
+# --8<-- [start:main]
 def main() -> None:
     ss = make_setup(scenario="case3")
     si = ss.getSpaceInformation()
@@ -33,6 +34,7 @@ def main() -> None:
             line += f", {planner.runs[0]['expanded nodes INTEGER']} expanded nodes"
         print(line)
 
+# --8<-- [end:main]
 
 if __name__ == "__main__":
     main()

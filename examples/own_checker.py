@@ -21,6 +21,7 @@ from gridplan_ompl import JumpAStar, ThetaStar
 PILLARS = [(4.0, 2.5, 1.2), (7.0, 4.0, 1.0)]
 
 
+# --8<-- [start:main]
 def main() -> None:
     space = ob.RealVectorStateSpace(2)
     bounds = ob.RealVectorBounds(2)
@@ -54,6 +55,7 @@ def main() -> None:
             f"states; {planner.stats.expanded} nodes expanded, {calls - before} checker calls"
         )
 
+# --8<-- [end:main]
 
 if __name__ == "__main__":
     main()

@@ -21,6 +21,7 @@ from gridplan_ompl import ModifiedAStar, load_robot, load_world, make_setup, tim
 DEPOT = Path(__file__).resolve().parent.parent / "tests/data/ros-maps/depot/depot.yaml"
 
 
+# --8<-- [start:main]
 def main(map_file: str | Path = DEPOT, out: str | Path = "trajectory.csv") -> float:
     """Plan the depot's aisle query on ``map_file``, write the trajectory to ``out`` and
     return its duration in seconds."""
@@ -43,6 +44,7 @@ def main(map_file: str | Path = DEPOT, out: str | Path = "trajectory.csv") -> fl
     peaks = ", ".join(f"{name} {ratio:.2f}" for name, ratio in trajectory.check().items())
     print(f"trajectory: {trajectory.duration:.2f} s, written to {out}; peak / limit: {peaks}")
     return trajectory.duration
+# --8<-- [end:main]
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ from ompl import geometric as og
 from gridplan_ompl import JumpAStar, load_robot, make_setup, time_parameterize
 
 
+# --8<-- [start:main]
 def main() -> None:
     ss = make_setup(scenario="case2")  # the lab, the TurtleBot2 cylinder, FCL validity
     si = ss.getSpaceInformation()
@@ -28,6 +29,7 @@ def main() -> None:
     limits = ", ".join(f"{name} {ratio:.2f}" for name, ratio in trajectory.check().items())
     print(f"trajectory: {trajectory.duration:.2f} s; peak / limit: {limits}")
 
+# --8<-- [end:main]
 
 if __name__ == "__main__":
     main()
