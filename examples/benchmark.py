@@ -34,6 +34,7 @@ def main() -> None:
             line += f", {planner.runs[0]['expanded nodes INTEGER']} expanded nodes"
         print(line)
 
+
 # --8<-- [end:main]
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""Objectives and goals the grid planners plan for, in a plain OMPL SimpleSetup on the lab.
+"""Objectives and goals the grid planners plan for, in a plain OMPL SimpleSetup on a ROS map
+(Nav2's depot map, vendored in tests/data/ros-maps/depot/).
 
 1. ClearanceObjective (Nav2's inflation cost): the path keeps away from obstacles, at
    some length; a weighted sum with path length through MultiOptimizationObjective.
@@ -12,10 +13,13 @@ Run: ``python examples/objectives_and_goals.py``
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 from ompl import base as ob
 
 from gridplan_ompl import ClearanceObjective, ModifiedAStar, make_setup
+
+DEPOT = Path(__file__).resolve().parent.parent / "tests/data/ros-maps/depot/depot.yaml"
 
 
 # --8<-- [start:region]
@@ -38,7 +42,9 @@ def solve(ss, planner) -> str:
     """Solve once and say what the path cost, under the setup's objective."""
     ss.clear()
     ss.setPlanner(planner)
-    status = ss.solve(5.0)
+    status = ss.solve(30.0)
+    if not ss.haveExactSolutionPath():
+        return f"{status}"
     path = ss.getSolutionPath()
     return (
         f"{status}, length {path.length():.3f} m, cost {planner.stats.cost:.3f}, "
@@ -48,7 +54,7 @@ def solve(ss, planner) -> str:
 
 def main() -> None:
     # --8<-- [start:objective]
-    ss = make_setup(scenario="case3")  # the lab, the TurtleBot2, FCL validity
+    ss = make_setup(start=(2.0, 8.0), goal=(22.2, 4.4), world=DEPOT)  # the TurtleBot2's disk
     si, pdef = ss.getSpaceInformation(), ss.getProblemDefinition()
     print("path length:      ", solve(ss, ModifiedAStar(si)))
 
@@ -76,14 +82,14 @@ def main() -> None:
     print("threshold 0.5 m:  ", solve(ss, ModifiedAStar(si)))
 
     goals = ob.GoalStates(si)  # the search ends at the cheapest
-    for x, y in ((1.0, 1.0), (4.0, 1.5)):
+    for x, y in ((28.0, 13.0), (12.0, 6.0)):
         state = si.allocState()
         state[0], state[1] = x, y
         goals.addState(state)
     pdef.setGoal(goals)
     print("two goal states:  ", solve(ss, ModifiedAStar(si)))
 
-    pdef.setGoal(NearPoint(si, 4.0, 1.5, 0.3))
+    pdef.setGoal(NearPoint(si, 12.0, 6.0, 1.0))
     print("goal region:      ", solve(ss, ModifiedAStar(si)))
     # --8<-- [end:goals]
 

@@ -55,6 +55,7 @@ def main() -> None:
             f"states; {planner.stats.expanded} nodes expanded, {calls - before} checker calls"
         )
 
+
 # --8<-- [end:main]
 
 if __name__ == "__main__":

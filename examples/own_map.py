@@ -27,7 +27,9 @@ def main(map_file: str | Path = DEPOT, out: str | Path = "trajectory.csv") -> fl
     return its duration in seconds."""
     world = load_world(map_file)  # unknown cells and the area beyond the image block the robot
     robot = load_robot()  # the shipped TurtleBot2
-    ss = make_setup(start=(2.0, 8.0), goal=(22.2, 4.4), world=world, robot=robot, safety_margin=0.05)
+    ss = make_setup(
+        start=(2.0, 8.0), goal=(22.2, 4.4), world=world, robot=robot, safety_margin=0.05
+    )
     si = ss.getSpaceInformation()
     # The checker already holds the robot's disk: the planner's cells need no footprint.
     planner = ModifiedAStar(si, resolution=0.05)
@@ -44,6 +46,8 @@ def main(map_file: str | Path = DEPOT, out: str | Path = "trajectory.csv") -> fl
     peaks = ", ".join(f"{name} {ratio:.2f}" for name, ratio in trajectory.check().items())
     print(f"trajectory: {trajectory.duration:.2f} s, written to {out}; peak / limit: {peaks}")
     return trajectory.duration
+
+
 # --8<-- [end:main]
 
 

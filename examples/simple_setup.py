@@ -29,6 +29,7 @@ def main() -> None:
     limits = ", ".join(f"{name} {ratio:.2f}" for name, ratio in trajectory.check().items())
     print(f"trajectory: {trajectory.duration:.2f} s; peak / limit: {limits}")
 
+
 # --8<-- [end:main]
 
 if __name__ == "__main__":

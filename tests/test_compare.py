@@ -273,7 +273,7 @@ def test_differences_speak_of_what_this_study_ran(small_study):
     )
 
 
-def test_case1_as_the_readme_tells_it_for_ompls_planners(tmp_path):
+def test_case1_as_the_benchmark_guide_tells_it_for_ompls_planners(tmp_path):
     """RRTstar and PRMstar refuse the invalid start; kBITstar searches until its limit."""
     command = _compare_command(tmp_path, "case1", "case1", "RRTstar,PRMstar,kBITstar", "0.5")
     run = _run(command, tmp_path)  # in a process of its own: kBITstar leaks at exit
@@ -284,8 +284,8 @@ def test_case1_as_the_readme_tells_it_for_ompls_planners(tmp_path):
         in _section(table, "Differences from the paper")
     )
     assert "expanding" not in table  # the paper's node counts are for its grid planners
-    readme = " ".join((ROOT / "README.md").read_text().split())
-    assert "RRTstar and PRMstar report an invalid start at once, and kBITstar" in readme
+    guide = " ".join((ROOT / "docs" / "guides" / "benchmark.md").read_text().split())
+    assert "RRTstar and PRMstar report an invalid start at once, and kBITstar" in guide
 
 
 def test_a_study_of_other_cases_and_planners_says_nothing_of_case1_or_our_planners(tmp_path):

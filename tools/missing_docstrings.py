@@ -50,8 +50,8 @@ def public_api() -> dict[str, bool]:
             if value.__module__ != module.__name__:
                 continue  # listed by the module that defines it
             qualified = f"{value.__module__}.{value.__qualname__}"
-            found[qualified] = bool(inspect.getdoc(value)) if not inspect.isclass(value) else bool(
-                value.__doc__
+            found[qualified] = (
+                bool(inspect.getdoc(value)) if not inspect.isclass(value) else bool(value.__doc__)
             )
             if not inspect.isclass(value):
                 continue
