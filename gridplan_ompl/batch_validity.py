@@ -27,6 +27,8 @@ STATES_PER_POLL = 500
 
 @runtime_checkable
 class BatchStateChecker(Protocol):
+    """A checker that decides whole arrays of states at once (``are_valid``)."""
+
     def are_valid(self, points: np.ndarray) -> np.ndarray:
         """``isValid`` of each row (x, y) of an (N, 2) array, as an (N,) bool array."""
         ...
@@ -34,6 +36,8 @@ class BatchStateChecker(Protocol):
 
 @runtime_checkable
 class FreeRadiusChecker(Protocol):
+    """A checker that certifies a free disk around each state (``free_radii``)."""
+
     def free_radii(self, points: np.ndarray) -> np.ndarray:
         """For each row (x, y) of an (N, 2) array: -inf where ``isValid`` is false, else a
         radius r >= 0 such that every state closer than r to it is valid too; (N,) float."""
@@ -42,6 +46,8 @@ class FreeRadiusChecker(Protocol):
 
 @runtime_checkable
 class BatchMotionChecker(Protocol):
+    """A checker that decides straight motions in batches (``interior_motions_valid``)."""
+
     def interior_motions_valid(
         self, starts: np.ndarray, ends: np.ndarray, segments: int
     ) -> np.ndarray:
@@ -52,6 +58,8 @@ class BatchMotionChecker(Protocol):
 
 @runtime_checkable
 class ClearanceChecker(Protocol):
+    """A checker that gives the clearance of whole arrays of states (``clearances``)."""
+
     def clearances(self, points: np.ndarray, up_to: float) -> np.ndarray:
         """``clearance`` (OMPL's: the distance from the robot to the nearest obstacle) of
         each row of an (N, 2) array, exact where below ``up_to``; (N,) float."""

@@ -23,12 +23,15 @@ def data_dir(name: str) -> Path:
 
 
 def default_robot_file() -> Path:
+    """The shipped TurtleBot2 URDF."""
     return data_dir("robot") / "turtlebot2.urdf"
 
 
 def default_world_file() -> Path:
+    """The shipped lab mesh (``ace_lab.stl``)."""
     return data_dir("lab_mesh") / "ace_lab.stl"
 
 
 def default_scenarios_file() -> Path:
+    """The shipped lab's scenario file (``scenarios.yaml``)."""
     return data_dir("lab_mesh") / "scenarios.yaml"

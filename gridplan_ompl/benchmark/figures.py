@@ -158,6 +158,9 @@ def _draw_cells(ax: Axes, spec: GridSpec, centres: np.ndarray, colour: str) -> N
 
 
 def boxplot_figure(database: Path) -> Figure:
+    """Box plots of solve time, simplified path length and trajectory duration per
+    planner, one column per case of the database's study (its paper-grid runs left out);
+    a one-line figure where no planner solved any case."""
     groups = [g for g in read_runs(database) if not g.paper_grid]
     # A case no planner solved (case 1) has nothing to plot.
     cases = list(dict.fromkeys(g.case for g in groups if g.solved().any()))

@@ -47,6 +47,7 @@ class PlannerRuns:
     statuses: tuple[str, ...]
 
     def solved(self) -> np.ndarray:
+        """Which runs solved the query (exact or approximate, as the log records it)."""
         return self.values["solved"] == 1
 
     def median_of_solved(self, key: str) -> float:

@@ -112,6 +112,8 @@ class Experiment:
     @property
     def name(self) -> str:
         # Planner Arena names an experiment by the last word of the benchmark's name.
+        """The experiment's name in the log: the case's, with ``-paper-grid`` on the paper's
+        grid."""
         return f"{self.case.name}-paper-grid" if self.paper_grid else self.case.name
 
 

@@ -27,6 +27,7 @@ NOT_IN_PAPER = (None, None, None)
 
 
 def number(value: float, digits: int = 0) -> str:
+    """``value`` with ``digits`` decimals, or ``n/a`` when it is not finite."""
     return "n/a" if not np.isfinite(value) else f"{value:.{digits}f}"
 
 
@@ -41,6 +42,9 @@ def _and(items: list[str]) -> str:
 
 
 def write_table(database: Path, path: Path) -> Path:
+    """Write the study's ``table1.md`` from its database to ``path``: Table I's measures of the
+    grid planners (beside the paper's numbers on the lab), every planner's medians, and the
+    differences from the paper. Returns ``path``."""
     settings = read_settings(database)
     groups = read_runs(database)
     main = [g for g in groups if not g.paper_grid]

@@ -19,15 +19,23 @@ from .model import CollisionModel
 
 
 class ValidityModel(Protocol):
-    def is_valid(self, x: float, y: float) -> bool: ...
+    """What a validity checker asks its model: points (x, y in m) valid or not, one by one
+    or in batches, and a digest of what the answers depend on."""
 
-    def content_digest(self) -> bytes: ...
+    def is_valid(self, x: float, y: float) -> bool:
+        """Is the robot standing at (x, y) (m) collision-free?"""
 
-    def are_valid(self, points: np.ndarray) -> np.ndarray: ...
+    def content_digest(self) -> bytes:
+        """A digest of everything the answers depend on: equal digests, equal answers."""
+
+    def are_valid(self, points: np.ndarray) -> np.ndarray:
+        """``is_valid`` of each row (x, y) of an (N, 2) array, as an (N,) bool array."""
 
     def interior_motions_valid(
         self, starts: np.ndarray, ends: np.ndarray, segments: int
-    ) -> np.ndarray: ...
+    ) -> np.ndarray:
+        """For straight motions between the rows of ``starts`` and ``ends``: are the states at
+        fractions k / segments, 0 < k < segments, all valid? (N,) bool."""
 
 
 class ModelValidityChecker(ob.StateValidityChecker):
@@ -39,17 +47,22 @@ class ModelValidityChecker(ob.StateValidityChecker):
         self.model = model
 
     def isValid(self, state: ob.State) -> bool:
+        """Is the robot at the state's (x, y) collision-free? OMPL's per-state query."""
         return self.model.is_valid(state[0], state[1])
 
     def are_valid(self, points: np.ndarray) -> np.ndarray:
+        """``isValid`` of each row (x, y) of an (N, 2) array, as an (N,) bool array."""
         return self.model.are_valid(points)
 
     def content_digest(self) -> bytes:
+        """A digest of everything the answers depend on (the model's geometry, robot and margin)."""
         return self.model.content_digest()
 
     def interior_motions_valid(
         self, starts: np.ndarray, ends: np.ndarray, segments: int
     ) -> np.ndarray:
+        """For straight motions between the rows of ``starts`` and ``ends``: are the states at
+        fractions k / segments, 0 < k < segments, all valid? (N,) bool."""
         return self.model.interior_motions_valid(starts, ends, segments)
 
 
@@ -65,10 +78,14 @@ class FclValidityChecker(ModelValidityChecker):
         super().__init__(si, model)
 
     def free_radii(self, points: np.ndarray) -> np.ndarray:
+        """Per row (x, y): -inf where invalid, else a radius (m) within which every state is
+        valid."""
         return self.model.free_radii(points)
 
     def clearance(self, state: ob.State) -> float:
+        """OMPL's clearance: the distance (m) from the robot's cylinder to the nearest surface."""
         return self.model.clearance(state[0], state[1])
 
     def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
+        """``clearance`` of each row (x, y) of an (N, 2) array, exact where below ``up_to``."""
         return self.model.clearances(points, up_to)

@@ -71,6 +71,7 @@ class OccupancyGrid:
 
     @property
     def shape(self) -> tuple[int, int]:
+        """The grid's size in cells, (columns along x, rows along y)."""
         return self.blocked.shape
 
     @property
@@ -97,6 +98,7 @@ class OccupancyDiskModel:
         )
 
     def is_valid(self, x: float, y: float) -> bool:
+        """Does the robot's disk at (x, y) (m) overlap no blocked cell (touching allowed)?"""
         return bool(_position_valid(float(x), float(y), *self._args))
 
     def content_digest(self) -> bytes:
@@ -154,12 +156,16 @@ class OccupancyValidityChecker(ModelValidityChecker):
         super().__init__(si, model)
 
     def free_radii(self, points: np.ndarray) -> np.ndarray:
+        """Per row (x, y): -inf where invalid, else a radius (m) within which every state is
+        valid."""
         return self.model.free_radii(points)
 
     def clearance(self, state: ob.State) -> float:
+        """OMPL's clearance: the distance (m) from the robot's disk to the nearest blocked cell."""
         return self.model.clearance(state[0], state[1])
 
     def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
+        """``clearance`` of each row (x, y) of an (N, 2) array, exact where below ``up_to``."""
         return self.model.clearances(points, up_to)
 
 

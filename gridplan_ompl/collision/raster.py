@@ -29,6 +29,7 @@ class SectionRaster:
 
     @property
     def shape(self) -> tuple[int, int]:
+        """The raster's size in pixels, as ``inside.shape``."""
         return self.inside.shape
 
     def exclude_inside(self, points: np.ndarray, radii: np.ndarray) -> None:

@@ -36,6 +36,8 @@ MAX_BYTES = 2 * 1024**3
 
 @runtime_checkable
 class DigestChecker(Protocol):
+    """A checker that names everything its answers depend on, so its grids can be kept on disk."""
+
     def content_digest(self) -> bytes:
         """A digest of everything the checker's answers depend on: checkers with equal
         digests answer alike."""

@@ -28,6 +28,10 @@ class GridSpec:
 
     @classmethod
     def from_bounds(cls, low, high, resolution: float) -> GridSpec:
+        """The grid of ``resolution`` cells over the box from ``low`` to ``high``, anchored at
+        ``low`` (a remainder short of a cell is left out). GridplanInputError for a resolution
+        that is not positive, coarser than the box, or gives more than MAX_CELLS cells (the
+        message names the coarsest that fits)."""
         low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
         resolution = positive_number(resolution, "grid resolution (m)")
         extent = high - low
@@ -51,6 +55,8 @@ class GridSpec:
 
     @classmethod
     def from_space(cls, space: ob.StateSpace, resolution: float) -> GridSpec:
+        """``from_bounds`` over a 2D RealVectorStateSpace's bounds; GridplanInputError for
+        another dimension."""
         if space.getDimension() != 2:
             raise GridplanInputError(
                 "grid planners need a 2D RealVectorStateSpace, "
@@ -61,9 +67,11 @@ class GridSpec:
 
     @property
     def cell_count(self) -> int:
+        """Number of cells, ``nx * ny``."""
         return self.shape[0] * self.shape[1]
 
     def centre(self, i: int, j: int) -> tuple[float, float]:
+        """The centre (x, y) of cell (i, j), in the space's units."""
         r = self.resolution
         return (float(self.low[0] + (i + 0.5) * r), float(self.low[1] + (j + 0.5) * r))
 

@@ -64,6 +64,7 @@ class ValidityGrid:
 
     @classmethod
     def undecided(cls, spec: GridSpec) -> ValidityGrid:
+        """A grid of ``spec`` with nothing decided yet."""
         n = spec.cell_count
         return cls(
             spec,
@@ -74,6 +75,7 @@ class ValidityGrid:
 
     @property
     def complete(self) -> bool:
+        """Is every cell and move of the grid decided?"""
         return self.built_rows == self.spec.shape[0]
 
     @property

@@ -148,6 +148,10 @@ class GridPlanner(ob.Planner):
     # OMPL protocol --------------------------------------------------------------------
 
     def setup(self) -> None:
+        """OMPL's setup: compile or load the search kernels and, for a checker with batch
+        queries, build the whole validity grid, before any solve's time limit starts. A fault
+        here is logged, not raised (it would abort a whole Benchmark); the next solve reports
+        it."""
         super().setup()
         # An exception escaping into OMPL would abort a whole Benchmark: the solve that
         # follows meets the same fault and reports it as a crash.
@@ -161,6 +165,7 @@ class GridPlanner(ob.Planner):
         compilation.report(ou.OMPL_INFORM)
 
     def clear(self) -> None:
+        """Forget the last search and its statistics (the validity grid's answers are kept)."""
         super().clear()
         self.stats = SearchStats()
         self._expanded_nodes = None

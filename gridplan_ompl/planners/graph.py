@@ -103,6 +103,7 @@ class SearchGraph:
 
     @property
     def spec(self):
+        """The grid's geometry (the validity grid's ``GridSpec``)."""
         return self.validity.spec
 
     def node(self, cell: tuple[int, int]) -> int:
@@ -117,6 +118,7 @@ class SearchGraph:
 
     @property
     def complete(self) -> bool:
+        """Is every node ready for the search?"""
         return bool(self.ready.all())
 
     def make_ready_at(

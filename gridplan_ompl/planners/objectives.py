@@ -68,15 +68,18 @@ class ClearanceObjective(ob.OptimizationObjective):
         return np.where(clearance + self.inscribed < self.inflation_radius, inflated, 1.0)
 
     def stateCost(self, state: ob.State) -> ob.Cost:
+        """The cost factor at the state (OMPL's C++ planners use ``motionCost``)."""
         return ob.Cost(float(self.factor(self._clearance(state))))
 
     def motionCost(self, a: ob.State, b: ob.State) -> ob.Cost:
+        """The motion's length times the mean of its two ends' cost factors."""
         length = self.getSpaceInformation().distance(a, b)
         ends = self.factor(np.array([self._clearance(a), self._clearance(b)]))
         return ob.Cost(length * 0.5 * float(ends.sum()))
 
     def motionCostHeuristic(self, a: ob.State, b: ob.State) -> ob.Cost:
         # Every factor is at least 1: the length never overestimates.
+        """The motion's length: every factor is at least 1, so it never overestimates."""
         return ob.Cost(self.getSpaceInformation().distance(a, b))
 
     def _clearance(self, state: ob.State) -> float:

@@ -31,6 +31,7 @@ class PlannerEntry:
     colour: str = "tab:gray"
 
     def planner_class(self) -> Callable[..., Any]:
+        """The planner's class, imported from ``"module:Class"`` on first use."""
         if callable(self.planner):
             return self.planner
         module, _, attribute = self.planner.partition(":")
@@ -72,10 +73,12 @@ def planner_names() -> tuple[str, ...]:
 
 
 def grid_planners() -> tuple[str, ...]:
+    """The names of our grid planners (GridPlanner subclasses), in the order registered."""
     return tuple(name for name, entry in _ENTRIES.items() if entry.grid)
 
 
 def weighted_planners() -> tuple[str, ...]:
+    """The names of the planners that take a heuristic ``weight``."""
     return tuple(name for name, entry in _ENTRIES.items() if entry.weighted)
 
 

@@ -195,6 +195,7 @@ class ExpansionRule(types.WrapperAddressProtocol):
         return self.compiled.address
 
     def signature(self) -> Any:
+        """The numba signature numba reads off the rule (EXPANSION_RULE)."""
         return EXPANSION_RULE
 
     def __call__(self, *arguments: Any) -> int:
@@ -238,19 +239,23 @@ class SearchState:
 
     @property
     def closed(self) -> np.ndarray:
+        """Per node, whether the search has expanded (closed) it."""
         return self.arrays.closed
 
     @property
     def counters(self) -> np.ndarray:
+        """The search's counters (expanded, generated, ...), indexed by the module's constants."""
         return self.arrays.counters
 
     @property
     def expanded(self) -> int:
+        """Nodes expanded so far by this search."""
         return int(self.counters[EXPANDED])
 
     @property
     def generated(self) -> int:
         # Before its first kernel call, a reset search still lists the last one's nodes.
+        """Nodes generated so far by this search (0 before its first kernel call)."""
         return int(self.counters[GENERATED]) if self.counters[GENERATIONS] else 0
 
     @property

@@ -228,6 +228,7 @@ class ThetaStar(ModifiedAStar):
         self.repaired_segments = 0
 
     def clear(self) -> None:
+        """GridPlanner.clear, and ``repaired_segments`` back to 0."""
         super().clear()
         self.repaired_segments = 0
 

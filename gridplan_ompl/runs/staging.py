@@ -136,6 +136,7 @@ class UnfinishedRun:
         self.added += len(results)
 
     def close(self) -> None:
+        """Close the results file (what was added is already on disk)."""
         self._file.close()
 
 

@@ -24,7 +24,9 @@ class Controller(Protocol):
 
     name: str
 
-    def command(self, k: int, x: float, y: float, heading: float) -> WheelSpeeds: ...
+    def command(self, k: int, x: float, y: float, heading: float) -> WheelSpeeds:
+        """Wheel speeds (left, right, rad/s) for control interval ``k`` from the robot's
+        pose (x, y in m, heading in rad) at its start."""
 
 
 class DriveLimits:
@@ -86,6 +88,8 @@ class OpenLoop:
         self.limits = DriveLimits(robot, reference.period)
 
     def command(self, k: int, x: float, y: float, heading: float) -> WheelSpeeds:
+        """The planned wheel speeds of interval ``k``, within the drive's limits; the pose is
+        ignored."""
         return self.limits(self.reference.wheel_left[k], self.reference.wheel_right[k])
 
 
@@ -139,6 +143,9 @@ class KanayamaTracking:
         self.limits = DriveLimits(robot, reference.period)
 
     def command(self, k: int, x: float, y: float, heading: float) -> WheelSpeeds:
+        """Kanayama's law on the pose error in the robot's frame: speed v_r cos(e_theta) + k_x
+        e_x, yaw rate omega_r + v_r (k_y e_y + k_theta sin(e_theta)), as wheel speeds within
+        the drive's limits."""
         ref, gains = self.reference, self.gains
         dx, dy = ref.x[k] - x, ref.y[k] - y
         cos, sin = math.cos(heading), math.sin(heading)

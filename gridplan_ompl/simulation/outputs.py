@@ -45,6 +45,7 @@ def write_outputs(
 
 
 def write_executed_csv(path: Path, result: SimulationResult) -> None:
+    """Write the executed run to ``path`` as CSV (``t,x,y,theta,v,omega`` every control step)."""
     executed = result.executed
     with path.open("w") as out:
         write_columns(

@@ -31,6 +31,7 @@ class SimulationResult:
 
     @property
     def contacts(self) -> list[Contact]:
+        """Every contact between the robot and the world during the run."""
         return self.executed.contacts
 
     @property

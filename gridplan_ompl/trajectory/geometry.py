@@ -114,6 +114,7 @@ class Section:
 
     @property
     def end_heading(self) -> float:
+        """The heading (rad, unwrapped) at the section's end."""
         if self.kind == "line":
             return self.heading
         return self.heading + self.sharpness * self.length**2 / 2
@@ -129,6 +130,8 @@ class Section:
         return (self.end_heading - c * rest**2 / 2, c * rest, np.full_like(arc, -c))[order]
 
     def positions(self, arc: FloatArray) -> FloatArray:
+        """Positions (x, y in m), an (N, 2) array, at arc lengths ``arc`` from the section's
+        start."""
         if self.kind == "line":
             return self.start + np.outer(arc / self.length, self.end - self.start)
         if self.kind == "entry":
@@ -165,13 +168,17 @@ class Blend:
 
     @property
     def tangent_length(self) -> float:
+        """Distance (m) from the corner to where the blend leaves each straight segment."""
         return self.length * blend_shape(self.deflection)[0]
 
     @property
     def corner_distance(self) -> float:
+        """How close (m) the blend passes to the corner ``vertex``."""
         return self.length * blend_shape(self.deflection)[1]
 
     def sections(self) -> tuple[Section, Section]:
+        """The blend's entry and exit clothoids, from the tangent point before the corner to the
+        one after it."""
         heading_out = self.heading_in + self.deflection
         sharpness = self.deflection / self.length**2
         d = self.tangent_length

@@ -41,6 +41,8 @@ def path_points(path: Any) -> FloatArray:
 
 
 def check_options(mode: Any, si: Any, tolerance: Any, start_heading: Any) -> None:
+    """GridplanInputError unless ``mode`` is a known one, smooth mode has ``si`` and a finite
+    positive ``tolerance`` (m), and ``start_heading`` is None or finite (rad)."""
     if mode not in MODES:
         raise GridplanInputError(f"mode is {mode!r}; use one of {', '.join(map(repr, MODES))}")
     if mode == "smooth":

@@ -41,6 +41,7 @@ class Drive:
 
     @property
     def length(self) -> float:
+        """The drive's length (m): the sum of its sections'."""
         return float(self.breaks[-1])
 
     def gridpoints(self) -> FloatArray:
@@ -79,6 +80,7 @@ class Drive:
         return np.stack((travel, heading), axis=1)
 
     def positions(self, s: FloatArray) -> FloatArray:
+        """Positions (x, y in m), an (N, 2) array, at path positions ``s`` (arc length, m)."""
         index, arc = self._split(s)
         out = np.empty((len(s), 2))
         for i, section in enumerate(self.sections):
@@ -97,18 +99,23 @@ class Turn:
 
     @property
     def length(self) -> float:
+        """The turn's path length: its angle's magnitude (rad)."""
         return abs(self.angle)
 
     def gridpoints(self) -> FloatArray:
+        """TOPP-RA's gridpoints along the turn (rad), at most TURN_STEP apart."""
         n = max(math.ceil(self.length / TURN_STEP), MIN_TURN_INTERVALS)
         return np.linspace(0.0, self.length, n + 1)
 
     def travel_heading(self, s: FloatArray, order: int) -> FloatArray:
+        """Per path position ``s``: distance travelled (0) and heading (order 0), or their
+        derivatives along ``s`` (orders 1 and 2), as an (N, 2) array."""
         sign = math.copysign(1.0, self.angle)
         heading = (self.heading + sign * s, np.full_like(s, sign), np.zeros_like(s))[order]
         return np.stack((np.zeros_like(s), heading), axis=1)
 
     def positions(self, s: FloatArray) -> FloatArray:
+        """The turn's position (x, y in m) at every path position ``s``: it stands still."""
         return np.tile(self.position, (len(s), 1))
 
 

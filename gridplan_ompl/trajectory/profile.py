@@ -35,6 +35,7 @@ class Profile:
 
     @property
     def duration(self) -> float:
+        """Seconds from the first gridpoint to the last."""
         return float(self.times[-1])
 
     def evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:

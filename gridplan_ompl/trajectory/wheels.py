@@ -36,10 +36,12 @@ class WheelPath(AbstractGeometricPath):
 
     @property
     def dof(self) -> int:
+        """Number of coordinates of q(s) (toppra's path interface)."""
         return len(COORDINATES)
 
     @property
     def path_interval(self) -> FloatArray:
+        """The range of s, [0, the motion's length] (toppra's path interface)."""
         return np.array([0.0, self.motion.length])
 
     def __call__(self, path_positions: float | FloatArray, order: int = 0) -> FloatArray:

@@ -59,6 +59,8 @@ class MeshWorld:
     def validity_checker(
         self, si: ob.SpaceInformation, robot: Robot, safety_margin: float = 0.0
     ) -> FclValidityChecker:
+        """The FCL validity checker of ``robot`` (its collision cylinder, grown by
+        ``safety_margin`` m) among the mesh's solids, for ``si``."""
         model = CollisionModel(self.geometry, robot, safety_margin, self.component_labels)
         return FclValidityChecker(si, model)
 

@@ -63,9 +63,11 @@ class MovingAIQuery:
 
     @property
     def name(self) -> str:
+        """The scenario's name: its line number in the ``.scen`` file."""
         return str(self.line)
 
     def matches(self, length: float) -> bool:
+        """Does ``length`` equal the published optimal length, within the file's precision?"""
         return abs(length - self.optimal_length) <= self.tolerance
 
 

@@ -90,6 +90,8 @@ class OccupancyWorld:
     def validity_checker(
         self, si: ob.SpaceInformation, robot: Robot, safety_margin: float = 0.0
     ) -> OccupancyValidityChecker:
+        """The exact disk checker of ``robot`` (its radius plus ``safety_margin`` m) on the map's
+        blocked cells, for ``si``."""
         model = OccupancyDiskModel(self.grid, self.robot_radius(robot, safety_margin))
         return OccupancyValidityChecker(si, model)
 
