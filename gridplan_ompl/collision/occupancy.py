@@ -71,6 +71,7 @@ class OccupancyGrid:
 
     @property
     def shape(self) -> tuple[int, int]:
+        """The grid's size in cells, (columns along x, rows along y)."""
         return self.blocked.shape
 
     @property
@@ -97,6 +98,7 @@ class OccupancyDiskModel:
         )
 
     def is_valid(self, x: float, y: float) -> bool:
+        """Does the robot's disk at (x, y) (m) overlap no blocked cell (touching allowed)?"""
         return bool(_position_valid(float(x), float(y), *self._args))
 
     def content_digest(self) -> bytes:

@@ -88,9 +88,11 @@ class ClearanceObjective(ob.OptimizationObjective):
         return np.where(clearance + self.inscribed < self.inflation_radius, inflated, 1.0)
 
     def stateCost(self, state: ob.State) -> ob.Cost:
+        """The cost factor at the state (OMPL's C++ planners use ``motionCost``)."""
         return ob.Cost(float(self.factor(self._clearance(state))))
 
     def motionCost(self, a: ob.State, b: ob.State) -> ob.Cost:
+        """The trapezoid rule of the cost factor along the motion (see the class)."""
         si = self.getSpaceInformation()
         length = si.distance(a, b)
         # A move exactly one step long is one piece, whatever the rounding of its length.
@@ -102,6 +104,7 @@ class ClearanceObjective(ob.OptimizationObjective):
 
     def motionCostHeuristic(self, a: ob.State, b: ob.State) -> ob.Cost:
         # Every factor is at least 1: the length never overestimates.
+        """The motion's length: every factor is at least 1, so it never overestimates."""
         return ob.Cost(self.getSpaceInformation().distance(a, b))
 
     def _clearance(self, state: ob.State) -> float:
