@@ -5,11 +5,11 @@ weighted A* at weights 1, 1.5 and 3; and the solve-time ratio of the clearance s
 to the length search.
 
 Run: python benchmarks/objective_benchmark.py   (about 6 minutes on 2 shared cores)
-Costs are ``path.cost(objective).value()``, the objective's own number. Because its
-``motionCost`` weighs a motion by its two ends only, every path is also costed after
-splitting each of its segments into pieces of at most ``DENSE_STEP`` ("dense cost"):
-for the grid's 5 cm moves the two agree within a few per mil, for a sampling planner's
-metre-long edges they do not. Clearance is the distance from the robot's centre to the
+Costs are ``path.cost(objective).value()``, the objective's own number, with the
+objective integrated along each motion at a diagonal move of the grid (``sqrt(2)`` x 5
+cm, as the command line makes it: the grid planners' costs are then exact). Every path
+is also costed after splitting each of its segments into pieces of at most
+``DENSE_STEP`` ("dense cost"), to show what the coarser step leaves out. Clearance is the distance from the robot's centre to the
 nearest obstacle: the FCL checker's clearance (cylinder to mesh) plus the robot's
 radius, at every point of that split path. Times are wall times of ``ss.solve``; the
 OMPL planners run once each (their time is their limit), the grid planners' solve times
@@ -267,7 +267,9 @@ def main() -> None:
     started = time.perf_counter()
     for case in CASES:
         ss = make_setup(scenario=case)
-        clearance = ClearanceObjective(ss.getSpaceInformation())
+        clearance = ClearanceObjective(
+            ss.getSpaceInformation(), integration_step=math.sqrt(2.0) * RESOLUTION
+        )
         print(f"\n## {case}: {clearance.description}, robot radius {clearance.inscribed:g} m\n")
         print("### Length-optimal and clearance-optimal paths (ModifiedAStar)\n")
         found = optimal_paths(case, ss, clearance)
