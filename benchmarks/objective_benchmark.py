@@ -9,11 +9,11 @@ Costs are ``path.cost(objective).value()``, the objective's own number, with the
 objective integrated along each motion at a diagonal move of the grid (``sqrt(2)`` x 5
 cm, as the command line makes it: the grid planners' costs are then exact). Every path
 is also costed after splitting each of its segments into pieces of at most
-``DENSE_STEP`` ("dense cost"), to show what the coarser step leaves out. Clearance is the distance from the robot's centre to the
-nearest obstacle: the FCL checker's clearance (cylinder to mesh) plus the robot's
-radius, at every point of that split path. Times are wall times of ``ss.solve``; the
-OMPL planners run once each (their time is their limit), the grid planners' solve times
-are medians of interleaved warm solves.
+``DENSE_STEP`` ("dense cost"), to show what the coarser step leaves out. Clearance is
+the distance from the robot's centre to the nearest obstacle: the FCL checker's
+clearance (cylinder to mesh) plus the robot's radius, at every point of that split
+path. Times are wall times of ``ss.solve``; the OMPL planners run once each (their time
+is their limit), the grid planners' solve times are medians of interleaved warm solves.
 """
 
 from __future__ import annotations
