@@ -23,6 +23,7 @@ nav:
   - Guides:
       - OMPL scripts: guides/ompl-scripts.md
       - Objectives and goals: guides/objectives-and-goals.md
+      - 'Objectives: measured': guides/objectives-measurements.md
       - ompl.tools.Benchmark and studies: guides/benchmark.md
       - Worlds: guides/worlds.md
       - MovingAI benchmarks: guides/movingai.md

@@ -39,7 +39,7 @@ WEIGHTS = (1.0, 1.5, 3.0)
 WEIGHTED = ("GridAStar", "ModifiedAStar")
 REPEATS = 15
 DENSE_STEP = 0.01  # m: the longest piece of a path when it is costed densely
-OMPL_PLANNERS = {"RRTstar": og.RRTstar, "BITstar": og.BITstar, "AORRTC": og.AORRTC}
+OMPL_PLANNERS = {"RRTstar": og.RRTstar, "kBITstar": og.BITstar, "AORRTC": og.AORRTC}
 GRID_LIMIT = 30.0  # s: a grid planner's solve ends long before
 
 

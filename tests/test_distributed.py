@@ -408,8 +408,8 @@ def test_a_lost_scheduler_is_one_line_and_resume_continues_in_process(tmp_path, 
     assert [int(row["line"]) for row in rows] == [query.line for query in queries]
     by_line = {int(row["line"]): row for row in rows}
     for line, result in kept:  # as the cluster solved them, not solved again
-        assert by_line[line]["planning_time"] == repr(result.planning_time)
-        assert by_line[line]["length"] == repr(result.length)
+        assert by_line[line]["planning_time"] == f"{result.planning_time:.6f}"
+        assert by_line[line]["length"] == f"{result.length:.8f}"
     assert all(row["status"] for row in rows)
     # PRMstar's lengths are not the grid's: exit 0 only if every one matched all the same.
     assert status == (0 if all(row["matches"] == "1" for row in rows) else 1)

@@ -85,7 +85,8 @@ def test_each_connected_maze_is_solved_asking_the_checker_less_than_once_a_pixel
 
 def test_the_maze_without_a_way_through_is_infeasible_not_a_timeout(point2d):
     environment, _, _ = maze_setup(point2d, "big", ModifiedAStar)
-    assert environment.ss_.solve().getStatus() == ob.PlannerStatus.INFEASIBLE
+    # Within 1 s on a quiet machine (benchmarks/maze_benchmark.py); here, whenever it ends.
+    assert environment.ss_.solve(60.0).getStatus() == ob.PlannerStatus.INFEASIBLE
 
 
 def test_the_demos_ten_solves_after_clear_each_find_the_path(point2d):

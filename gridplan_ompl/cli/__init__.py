@@ -17,7 +17,7 @@ from typing import Any
 
 from ..errors import GridplanInputError, GridplanTaskError
 from . import arena, compare, export_gazebo, movingai, plan, show, simulate
-from .options import joined_points
+from .options import apply_cache_option, build_bar, joined_points
 
 COMMANDS = (plan, show, movingai, simulate, compare, arena, export_gazebo)
 
@@ -54,8 +54,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(joined_points(sys.argv[1:] if argv is None else argv))
+    from ..grid.progress import showing_builds
+
+    apply_cache_option(args)
     try:
-        return args.run(args)
+        with showing_builds(build_bar):
+            return args.run(args)
     except (GridplanInputError, GridplanTaskError) as err:
         print(f"gridplan {args.command}: error: {err}", file=sys.stderr)
         return 2

@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 from .options import (
+    add_cache_option,
     add_cluster_options,
     add_objective_options,
     add_seed_option,
@@ -129,6 +130,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="do not draw the progress bar (drawn only when stderr is a terminal)",
     )
     add_objective_options(parser, "the planners")
+    add_cache_option(parser)
     add_cluster_options(parser, "the study, one task per planner and experiment")
 
 

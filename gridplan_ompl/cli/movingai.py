@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 from ..constants import CHUNK_QUERIES
 from ..errors import GridplanInputError
 from .options import (
+    add_cache_option,
     add_cluster_options,
     add_planner_option,
     add_seed_option,
@@ -65,6 +66,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "looked up beside the scenario file)",
     )
     add_planner_option(parser, DEFAULT_PLANNER)
+    add_cache_option(parser)
     parser.add_argument(
         "--time-limit",
         type=float,
@@ -210,11 +212,13 @@ def _solved_and_written(
 
 
 def _row(query: MovingAIQuery, result: QueryResult) -> list[object]:
+    """A query's CSV row: the published length as the file prints it, ours to 1e-8 (below
+    every tolerance; ``matches`` is decided before rounding), the time to the microsecond."""
     return [
-        query.line, *query.start, *query.goal, repr(query.optimal_length), result.status,
-        int(result.solved), repr(result.length),
+        query.line, *query.start, *query.goal, query.printed, result.status,
+        int(result.solved), f"{result.length:.8f}",
         int(result.solved and query.matches(result.length)),
-        "" if result.expanded is None else result.expanded, repr(result.planning_time),
+        "" if result.expanded is None else result.expanded, f"{result.planning_time:.6f}",
     ]  # fmt: skip
 
 

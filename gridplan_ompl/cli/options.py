@@ -8,18 +8,22 @@ at once. What the options need to be acted on is imported where they are.
 from __future__ import annotations
 
 import argparse
+import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..checks import DEFAULT_SEED, Point, point
-from ..constants import ALLOWED_FAILURES, BAG_STORAGES
+from ..constants import ALLOWED_FAILURES, BAG_STORAGES, NO_CACHE_VARIABLE
 from ..errors import GridplanInputError
 from ..planners.registry import ObjectiveChoice, planner_names, weighted_planners
 
 if TYPE_CHECKING:
+    from collections.abc import Iterator
+
     from matplotlib.figure import Figure
 
     from ..export.rosbag import BagRun
+    from ..grid.progress import Progress
     from ..robot import Robot
     from ..runs.cluster import Cluster
     from ..runs.queries import QuerySolver
@@ -35,6 +39,8 @@ WORLD_HELP = (
     "last OccupancyGrid on --map-topic); default: the shipped ACE lab"
 )
 BAG_FIX = "choose another --bag or pass --force"
+# A grid build shows a progress bar once it has taken this long (s), on a terminal.
+BUILD_BAR_DELAY = 2.0
 OUT_FIX = "choose another --out or pass --force"
 
 
@@ -176,6 +182,44 @@ def objective_option(args: argparse.Namespace) -> ObjectiveChoice:
     return ObjectiveChoice.parse(args.objective)
 
 
+def add_cache_option(parser: argparse.ArgumentParser) -> None:
+    """``--no-cache``: build every validity grid anew, neither reading nor writing the
+    disk cache."""
+    parser.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="build every validity grid anew: neither read nor write the disk cache of "
+        f"grids (the same as {NO_CACHE_VARIABLE}=1; default: grids are kept in the user's "
+        "cache folder and read back by every later run on the same world and grid)",
+    )
+
+
+def apply_cache_option(args: argparse.Namespace) -> None:
+    """Turn the grid cache off in this process and the Dask workers it starts, if
+    ``--no-cache`` was given."""
+    import os
+
+    if getattr(args, "no_cache", False):
+        os.environ[NO_CACHE_VARIABLE] = "1"
+
+
+@contextlib.contextmanager
+def build_bar(total: int) -> Iterator[Progress]:
+    """A progress bar on stderr for a grid build of ``total`` cells, drawn only when
+    stderr is a terminal and the build has lasted BUILD_BAR_DELAY seconds."""
+    from tqdm import tqdm
+
+    with tqdm(
+        total=total, unit="cell", unit_scale=True, desc="building the grid", leave=False,
+        delay=BUILD_BAR_DELAY, disable=None,
+    ) as bar:  # fmt: skip
+
+        def progress(done: int, _: int) -> None:
+            bar.update(done - bar.n)
+
+        yield progress
+
+
 def add_cluster_options(parser: argparse.ArgumentParser, work: str) -> None:
     """``--workers N`` or ``--scheduler ADDRESS``: run ``work`` on a Dask cluster."""
     where = parser.add_mutually_exclusive_group()
@@ -292,6 +336,7 @@ def add_query_run_options(parser: argparse.ArgumentParser, planner: str) -> None
     add_map_topic_option(parser)
     add_planner_option(parser, planner)
     add_objective_options(parser, "the planner, if it is one")
+    add_cache_option(parser)
 
 
 def add_run_output_options(parser: argparse.ArgumentParser, out: Path, writes: str) -> None:

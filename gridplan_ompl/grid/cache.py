@@ -27,6 +27,7 @@ from ompl import base as ob
 
 from ..batch_validity import offers
 from ..cache import cache_folder, oldest_first, write_atomically
+from ..constants import NO_CACHE_VARIABLE
 from .spec import GridSpec
 from .validity import ValidityGrid
 
@@ -48,7 +49,7 @@ def grid_key(si: ob.SpaceInformation, spec: GridSpec) -> str | None:
     """The name the grid of ``si``'s checker over ``spec`` is kept under, or None where
     it is not kept (a checker without a digest, or caching turned off)."""
     checker = si.getStateValidityChecker()
-    if os.environ.get("GRIDPLAN_NO_CACHE") == "1" or not offers(checker, DigestChecker):
+    if os.environ.get(NO_CACHE_VARIABLE) == "1" or not offers(checker, DigestChecker):
         return None
     space = si.getStateSpace()
     digest = hashlib.sha256(checker.content_digest())
