@@ -37,6 +37,7 @@ class _Version(argparse.Action):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``gridplan`` parser, a subcommand per module of COMMANDS."""
     parser = argparse.ArgumentParser(
         prog="gridplan",
         description="Grid planners for OMPL on a TurtleBot2 in the paper's lab, and beyond.",
@@ -53,6 +54,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run ``gridplan`` with ``argv`` (default: the process's arguments); its exit status:
+    a command's own, 2 for bad input or a failed task (one line on stderr), 130 on Ctrl-C."""
     args = build_parser().parse_args(joined_points(sys.argv[1:] if argv is None else argv))
     from ..grid.progress import showing_builds
 

@@ -51,6 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Serve Planner Arena with the study's database until Ctrl-C; the exit status."""
     database = _benchmark_database(args.database)
     _check_port_free(args.port)
     os.environ["DATABASE"] = str(database.resolve())

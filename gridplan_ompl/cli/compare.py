@@ -135,6 +135,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run the study the options describe, print its table and what it wrote; the exit status."""
     from ompl import util as ou
 
     from ..benchmark import StudyConfig, run_study

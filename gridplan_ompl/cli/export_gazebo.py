@@ -57,6 +57,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Write the Gazebo world and commands of the trajectory; the exit status."""
     from ..export.gazebo import export_gazebo
 
     output_folder(args.out, "world.sdf, the world's mesh, the robot's URDF, commands.csv")

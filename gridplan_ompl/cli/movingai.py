@@ -95,6 +95,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Plan every query of the scenario file and report the verdicts; the exit status, 0
+    only if every length matches."""
     from ompl import util as ou
 
     from ..runs.queries import solve_queries, solve_queries_on

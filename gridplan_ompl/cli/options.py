@@ -146,6 +146,7 @@ def add_seed_option(parser: argparse.ArgumentParser, draws: str) -> None:
 
 
 def add_planner_option(parser: argparse.ArgumentParser, default: str) -> None:
+    """``--planner NAME``: one of the registered planners (``planners/registry.py``)."""
     parser.add_argument(
         "--planner",
         default=default,

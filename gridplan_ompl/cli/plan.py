@@ -66,6 +66,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Plan the query, print what was found and write its files; the exit status, 0 when a
+    path was found, 1 when not."""
     from ..export.rosbag import BagRun
     from ..planners import GridPlanner
     from ..robot import load_robot

@@ -68,6 +68,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Draw the world's floor plan with its scenarios and write the picture; the exit status."""
     from ..robot import load_robot
     from ..world import load_scenarios
 

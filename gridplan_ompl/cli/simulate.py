@@ -75,6 +75,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Plan the query, drive the robot along its trajectory in MuJoCo and write the run;
+    the exit status."""
     from ..export.rosbag import BagRun
     from ..robot import load_robot
     from ..runs.staging import staged_folder

@@ -39,11 +39,15 @@ class ValidityModel(Protocol):
         """For straight motions between the rows of ``starts`` and ``ends``: are the states at
         fractions k / segments, 0 < k < segments, all valid? (N,) bool."""
 
-    def free_radii(self, points: np.ndarray) -> np.ndarray: ...
+    def free_radii(self, points: np.ndarray) -> np.ndarray:
+        """Per row (x, y): -inf where invalid, else a radius (m) within which every
+        position is valid."""
 
-    def clearance(self, x: float, y: float) -> float: ...
+    def clearance(self, x: float, y: float) -> float:
+        """The distance (m) from the robot's outline at (x, y) to the nearest obstacle."""
 
-    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray: ...
+    def clearances(self, points: np.ndarray, up_to: float = math.inf) -> np.ndarray:
+        """``clearance`` of each row (x, y), exact where below ``up_to``."""
 
 
 class ModelValidityChecker(ob.StateValidityChecker):

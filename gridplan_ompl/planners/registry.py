@@ -167,6 +167,7 @@ class ObjectiveChoice:
 
     @property
     def is_length(self) -> bool:
+        """Is this path length (what every planner optimises without an objective)?"""
         return self.name == "length"
 
     def make(self, si: Any, resolution: float) -> Any:
