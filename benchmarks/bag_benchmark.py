@@ -46,7 +46,7 @@ def case2_runs() -> dict[str, BagRun]:
     start, goal = load_scenarios()["case2"]
     runs = {}
     for name, margin in (("plan", 0.0), ("simulate", 0.05)):
-        solver = QuerySolver(world, robot, "JumpAStar", 0.05, 10.0, start, goal, margin)
+        solver = QuerySolver(world, robot, "JumpAStar", 0.05, 10.0, margin)
         result = solver.solve(start, goal)
         trajectory = time_parameterize(
             solver.simplified(result.path), robot, mode="smooth", si=solver.si

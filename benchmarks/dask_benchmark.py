@@ -6,8 +6,8 @@ Run: python benchmarks/dask_benchmark.py   (needs the dask extra: pip install '.
    as a user types it, in one process and with ``--workers 2`` (which starts and stops a
    LocalCluster of two worker processes): wall times of the whole command, best of N, the
    two taken in turn; the ratio is ``--workers 2`` / in-process.
-2. The same queries from Python on a cluster already running (``solve_queries_on`` against
-   ``solve_queries``): what the split costs once the cluster's start is paid.
+2. The same queries from Python on a cluster already running (``solve_queries`` with a
+   ``cluster`` against without): what the split costs once the cluster's start is paid.
 3. A study whose runs take their whole time limit (OMPL's planners on two lab cases), in
    one process and with ``--workers 2``: the work that does gain from the workers.
 4. The overhead of one task: a trivial task's round trip through ``run_tasks`` one at a
@@ -29,7 +29,7 @@ from ompl import util as ou
 from timing import best_of_interleaved
 
 from gridplan_ompl.runs.cluster import Cluster, Task, dask_client, run_tasks
-from gridplan_ompl.runs.queries import solve_queries, solve_queries_on
+from gridplan_ompl.runs.queries import solve_queries
 from gridplan_ompl.world import load_movingai_map, load_movingai_queries
 
 MAPS = Path(__file__).resolve().parent.parent / "tests" / "data" / "movingai"
@@ -78,13 +78,12 @@ def movingai_in_python(cluster: Cluster) -> None:
     for name in ("arena", "den312d"):
         world = load_movingai_map(MAPS / f"{name}.map")
         queries = load_movingai_queries(MAPS / f"{name}.map.scen")
-        map_file = (MAPS / f"{name}.map").resolve()
         best = best_of_interleaved(
             REPEATS,
             {
                 "local": lambda w=world, q=queries: solve_queries(w, q, "ModifiedAStar", 30.0),
-                "cluster": lambda q=queries, m=map_file: solve_queries_on(
-                    cluster, m, q, "ModifiedAStar", 30.0
+                "cluster": lambda w=world, q=queries: solve_queries(
+                    w, q, "ModifiedAStar", 30.0, cluster=cluster
                 ),
             },
         )

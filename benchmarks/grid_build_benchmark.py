@@ -132,7 +132,7 @@ def child_ours(map_file: str, scen: str, planner: str, count: str, passes: str, 
     robot = load_robot()
     started = time.perf_counter()
     warm_up = load_movingai_map(Path(tiny))
-    QuerySolver(warm_up, robot, planner, 1.0, TIME_LIMIT, (0, 0), (7, 7)).solve((0, 0), (7, 7))
+    QuerySolver(warm_up, robot, planner, 1.0, TIME_LIMIT).solve((0, 0), (7, 7))
     kernels = time.perf_counter() - started
 
     queries = _pick(load_movingai_queries(Path(scen)), int(count))
@@ -149,7 +149,7 @@ def child_ours(map_file: str, scen: str, planner: str, count: str, passes: str, 
     first = queries[0]
     started = time.perf_counter()
     with showing_builds(timed_build):
-        solver = QuerySolver(world, robot, planner, 1.0, TIME_LIMIT, first.start, first.goal)
+        solver = QuerySolver(world, robot, planner, 1.0, TIME_LIMIT)
     setup = time.perf_counter() - started
     memory.mark("setup")
     result = solver.solve(first.start, first.goal)

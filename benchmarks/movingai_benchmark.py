@@ -37,8 +37,7 @@ def tcod_lengths(search: TcodSearch, queries: list[MovingAIQuery]) -> list[float
 def measure(name: str) -> None:
     world = load_movingai_map(MAPS / f"{name}.map")
     queries = load_movingai_queries(MAPS / f"{name}.map.scen")
-    first = queries[0]
-    solver = QuerySolver(world, load_robot(), "ModifiedAStar", 1.0, 30.0, first.start, first.goal)
+    solver = QuerySolver(world, load_robot(), "ModifiedAStar", 1.0, 30.0)
     reference = TcodSearch(tcod_graph(~world.grid.blocked))
 
     ours = [solver.solve(q.start, q.goal).length for q in queries]  # warms numba and the graph

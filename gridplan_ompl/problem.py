@@ -37,11 +37,13 @@ def make_setup(
     safety_margin: float = 0.0,
 ) -> og.SimpleSetup:
     """A SimpleSetup on the world's floor: 2D RealVectorStateSpace, the world's validity
-    checker for the robot, query set.
+    checker for the robot, and the query, if one is given.
 
     ``world`` is a World or a world file (default: the shipped lab). ``scenario`` names an
     entry of the scenario file (``scenarios.yaml`` beside the world file; default the
-    shipped lab's); explicit ``start``/``goal`` override its points.
+    shipped lab's); explicit ``start``/``goal`` override its points. Without a start, a
+    goal or a scenario no query is set (``ss.setStartAndGoalStates`` sets one); one of
+    start and goal alone is refused.
     Out-of-bounds or non-finite points raise GridplanInputError; a start or goal in
     collision is left to the planner, which reports INVALID_START / INVALID_GOAL.
     """
@@ -51,8 +53,10 @@ def make_setup(
         query = scenario if isinstance(scenario, Scenario) else _named_scenario(world, scenario)
         start = query.start if start is None else start
         goal = query.goal if goal is None else goal
-    if start is None or goal is None:
-        raise GridplanInputError("make_setup needs a start and a goal (or a scenario name)")
+    if (start is None) != (goal is None):
+        raise GridplanInputError(
+            "make_setup needs a start and a goal (or a scenario name), or neither"
+        )
 
     space = ob.RealVectorStateSpace(2)
     bounds = ob.RealVectorBounds(2)
@@ -64,8 +68,10 @@ def make_setup(
     si = ss.getSpaceInformation()
     ss.setStateValidityChecker(world.validity_checker(si, robot, safety_margin))
     si.setStateValidityCheckingResolution(MOTION_CHECK_STEP / space.getMaximumExtent())
-    # SimpleSetup copies the states; Python owns (and frees) the ones allocated here.
-    ss.setStartAndGoalStates(_state(si, world, "start", start), _state(si, world, "goal", goal))
+    if start is not None and goal is not None:
+        # SimpleSetup copies the states; Python owns (and frees) the ones allocated here.
+        a, b = _state(si, world, "start", start), _state(si, world, "goal", goal)
+        ss.setStartAndGoalStates(a, b)
     # Set up now, not at the first solve: until then OMPL's motion validator splits a
     # motion into 0 segments, and si.checkMotion would check its end state only.
     si.setup()

@@ -71,7 +71,7 @@ def _compile_once(folder: Path) -> None:
         (arena, (1, 11), (1, 12)),
     ):
         for planner in ("ModifiedAStar", "JumpAStar"):
-            solver = QuerySolver(world, load_robot(), planner, world.resolution, 10.0, start, goal)
+            solver = QuerySolver(world, load_robot(), planner, world.resolution, 10.0)
             assert solver.solve(start, goal).solved
 
 

@@ -145,8 +145,7 @@ def test_random_queries_are_valid_connected_and_reproducible(corridor):
     assert list(drawn) == [f"random{k}" for k in range(1, 13)]
     assert random_scenarios(world, robot, 0.05, 12, seed=7) == drawn
     assert random_scenarios(world, robot, 0.05, 12, seed=8) != drawn
-    first = next(iter(drawn.values()))
-    solver = QuerySolver(world, robot, "ModifiedAStar", 0.05, 5.0, first.start, first.goal)
+    solver = QuerySolver(world, robot, "ModifiedAStar", 0.05, 5.0)
     c0, c1, r0, r1 = POCKET
     (left, top), (right, bottom) = pixel_centre(c0, r0), pixel_centre(c1, r1)
     for scenario in drawn.values():

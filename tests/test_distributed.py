@@ -29,6 +29,7 @@ import psutil
 import pytest
 
 from gridplan_ompl.benchmark import StudyConfig, run_study
+from gridplan_ompl.benchmark.logs import with_status_names
 from gridplan_ompl.benchmark.study import Experiment, run_experiment_task
 from gridplan_ompl.cli import main
 from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
@@ -42,7 +43,7 @@ from gridplan_ompl.runs.cluster import (
     dask_client,
     run_tasks,
 )
-from gridplan_ompl.runs.queries import CHUNK_QUERIES, solve_queries, solve_queries_on
+from gridplan_ompl.runs.queries import CHUNK_QUERIES, solve_queries
 from gridplan_ompl.runs.staging import unfinished_results
 from gridplan_ompl.world import load_movingai_map, load_movingai_queries, load_scenarios
 
@@ -190,8 +191,9 @@ def test_a_study_on_the_cluster_has_the_in_process_results_logs_and_figures(sche
 def test_movingai_queries_on_the_cluster_find_what_one_process_finds(scheduler):
     map_file = MOVINGAI / "arena.map"
     queries = load_movingai_queries(MOVINGAI / "arena.map.scen")
-    local = solve_queries(load_movingai_map(map_file), queries, "ModifiedAStar", 10.0)
-    remote = solve_queries_on(scheduler, map_file, queries, "ModifiedAStar", 10.0)
+    world = load_movingai_map(map_file)
+    local = solve_queries(world, queries, "ModifiedAStar", 10.0)
+    remote = solve_queries(world, queries, "ModifiedAStar", 10.0, cluster=scheduler)
     assert len(remote) == len(local) == len(queries)
     for mine, theirs in zip(remote, local, strict=True):
         assert (mine.status, mine.solved, mine.expanded) == (
@@ -321,9 +323,11 @@ def test_a_killed_study_resumes_with_only_its_missing_tasks(serial, tmp_path, ca
     assert f"\nTasks kept from the unfinished study: {len(kept)}; run now: {ran}\n" in resumed.out
     assert resumed.err == ""
     assert not staging.exists()
-    # A kept experiment is in the study as its killed run wrote it (times and all).
+    # A kept experiment is in the study as its killed run wrote it (times and all; its
+    # statuses named, as every study's log has them).
     for part in kept:
-        assert (tmp_path / "faults" / f"faults.{part.experiment.name}.log").read_text() == part.log
+        log = (tmp_path / "faults" / f"faults.{part.experiment.name}.log").read_text()
+        assert log == with_status_names(part.log)
     result = replace(serial, folder=tmp_path / "faults", database=tmp_path / "faults/faults.db")
     _assert_rows_as_serial(result, serial)
 
@@ -418,9 +422,9 @@ def test_a_lost_scheduler_is_one_line_and_resume_continues_in_process(tmp_path, 
 def test_a_cluster_run_leaves_no_process_of_its_own(scheduler):
     before = _children()
     queries = load_movingai_queries(MOVINGAI / "arena.map.scen")[:4]
-    map_file = MOVINGAI / "arena.map"
-    assert len(solve_queries_on(scheduler, map_file, queries, "ModifiedAStar", 10.0)) == 4
-    assert len(solve_queries_on(Cluster(workers=1), map_file, queries, "ModifiedAStar", 10.0)) == 4
+    world = load_movingai_map(MOVINGAI / "arena.map")
+    for cluster in (scheduler, Cluster(workers=1)):
+        assert len(solve_queries(world, queries, "ModifiedAStar", 10.0, cluster=cluster)) == 4
     assert _children() == before
 
 

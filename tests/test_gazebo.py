@@ -308,7 +308,7 @@ def corridor_export(tmp_path_factory, turtlebot):
     world_file = write_corridor_map(folder)
     world = load_world(world_file)
     start, goal = pixel_centre(10, 40), pixel_centre(70, 40)
-    solver = QuerySolver(world, turtlebot, "JumpAStar", world.resolution, 5.0, start, goal)
+    solver = QuerySolver(world, turtlebot, "JumpAStar", world.resolution, 5.0)
     result = solver.solve(start, goal)
     assert result.solved
     trajectory = time_parameterize(solver.simplified(result.path), turtlebot, si=solver.si)

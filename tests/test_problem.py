@@ -58,7 +58,7 @@ def test_explicit_points_override_the_scenario_and_plan_with_an_ompl_planner():
         ({"start": (1.0, 1.0), "goal": (2.0, -3.0)}, "goal .* lies outside"),
         ({"start": (float("nan"), 1.0), "goal": (2.0, 2.0)}, "must be finite"),
         ({"start": (1.0,), "goal": (2.0, 2.0)}, r"\(x, y\) pair"),
-        ({"start": (1.0, 1.0)}, "needs a start and a goal"),
+        ({"start": (1.0, 1.0)}, "needs a start and a goal .*, or neither"),
         ({"scenario": "case2", "safety_margin": -1.0}, "safety margin"),
     ],
 )

@@ -161,9 +161,7 @@ def test_a_bag_of_the_depot_plans_the_yaml_worlds_path(bags, depot):
     robot = load_robot()
     lengths = []
     for world in (depot, load_world(bags["ROS 1 bag"])):
-        solver = QuerySolver(
-            world, robot, "JumpAStar", world.resolution, 10.0, DEPOT_START, DEPOT_GOAL
-        )
+        solver = QuerySolver(world, robot, "JumpAStar", world.resolution, 10.0)
         result = solver.solve(DEPOT_START, DEPOT_GOAL)
         assert result.solved
         lengths.append(result.length)

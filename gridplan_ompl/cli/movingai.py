@@ -99,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
     only if every length matches."""
     from ompl import util as ou
 
-    from ..runs.queries import solve_queries, solve_queries_on
+    from ..runs.queries import solve_queries
     from ..world import load_movingai_map, load_movingai_queries
     from ..world.movingai import check_queries_fit, length_format, map_beside
 
@@ -117,10 +117,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"planner     {args.planner}, {len(queries)} queries from {args.scenarios}")
 
     def solve(todo: Sequence[MovingAIQuery], on_chunk: ChunkEvent | None) -> list[QueryResult]:
-        if cluster is None:
-            return solve_queries(world, todo, args.planner, args.time_limit, on_chunk, args.seed)
-        return solve_queries_on(
-            cluster, map_file.resolve(), todo, args.planner, args.time_limit, on_chunk, args.seed
+        return solve_queries(
+            world, todo, args.planner, args.time_limit, on_chunk, args.seed, cluster
         )
 
     if args.out is None:

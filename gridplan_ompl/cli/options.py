@@ -439,8 +439,6 @@ def query_solver(
         args.planner,
         resolution,
         time_limit,
-        start,
-        goal,
         safety_margin=safety_margin,
         objective=objective_option(args),
         weight=args.weight,

@@ -16,6 +16,7 @@ from __future__ import annotations
 import functools
 import math
 import time
+import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -74,8 +75,6 @@ class QuerySolver:
         planner: str,
         resolution: float,
         time_limit: float,
-        start: Point,
-        goal: Point,
         safety_margin: float = 0.0,
         objective: ObjectiveChoice = PATH_LENGTH,
         weight: float = 1.0,
@@ -84,9 +83,7 @@ class QuerySolver:
         self.robot = robot
         self.resolution = resolution
         self.time_limit = positive_number(time_limit, "time limit (s)")
-        self.setup = make_setup(
-            start=start, goal=goal, world=world, robot=robot, safety_margin=safety_margin
-        )
+        self.setup = make_setup(world=world, robot=robot, safety_margin=safety_margin)
         self.si = self.setup.getSpaceInformation()
         self.objective = objective.make(self.si, resolution)
         self.setup.setOptimizationObjective(self.objective)
@@ -213,16 +210,20 @@ def solve_queries(
     time_limit: float,
     on_chunk: ChunkEvent | None = None,
     seed: int | None = None,
+    cluster: Cluster | None = None,
 ) -> list[QueryResult]:
-    """Each query solved in turn on the map's own cells with one planner;
-    ``on_chunk(first, results)`` after each chunk of CHUNK_QUERIES of them. OMPL's random
-    numbers are seeded with ``seed`` first when given (``problem.seed_ompl``)."""
+    """Each query solved in turn on the map's own cells with one planner, in the queries'
+    order; ``on_chunk(first, results)`` after each chunk of CHUNK_QUERIES of them. OMPL's
+    random numbers are seeded with ``seed`` first when given (``problem.seed_ompl``).
+
+    Without ``cluster`` the queries are solved in this process; with one, each chunk is a
+    task on that Dask cluster, whose workers load the MovingAI map from the world's file
+    and keep their solver for the run's later chunks."""
+    if cluster is not None:
+        return _solved_on(cluster, world, queries, planner, time_limit, on_chunk, seed)
     if seed is not None:
         seed_ompl(seed)
-    first = queries[0]
-    solver = QuerySolver(
-        world, load_robot(), planner, world.resolution, time_limit, first.start, first.goal
-    )
+    solver = QuerySolver(world, load_robot(), planner, world.resolution, time_limit)
     results: list[QueryResult] = []
     for start, chunk in _chunks(queries):
         solved = [solver.solve(query.start, query.goal) for query in chunk]
@@ -232,27 +233,30 @@ def solve_queries(
     return results
 
 
-def solve_queries_on(
+def _solved_on(
     cluster: Cluster,
-    map_file: Path,
+    world: OccupancyWorld,
     queries: Sequence[MovingAIQuery],
     planner: str,
     time_limit: float,
-    on_chunk: ChunkEvent | None = None,
-    seed: int | None = None,
+    on_chunk: ChunkEvent | None,
+    seed: int | None,
 ) -> list[QueryResult]:
-    """``solve_queries`` on a Dask cluster, each chunk a task; a worker loads the MovingAI
-    map ``map_file`` (an absolute path), seeds OMPL with ``seed`` if given and builds its
-    solver once for all the chunks of this call that it solves. The results come back in
-    the queries' order."""
+    """``solve_queries`` on a Dask cluster, a task per chunk."""
     from .cluster import Task, dask_client, run_tasks
 
+    if world.source is None:
+        raise GridplanInputError(
+            f"world {world.name!r} has no file for the cluster's workers to load"
+        )
+    map_file = Path(world.source).resolve()
+    run = uuid.uuid4().hex  # a worker's solver serves this run's chunks alone
     chunks = _chunks(queries)
     tasks = [
         Task(
             f"queries on lines {chunk[0].line}-{chunk[-1].line}",
             _solve_chunk,
-            (map_file, chunk, planner, time_limit, queries[0], seed),
+            (map_file, chunk, planner, time_limit, seed, run),
         )
         for _, chunk in chunks
     ]
@@ -280,22 +284,22 @@ def _solve_chunk(
     queries: Sequence[MovingAIQuery],
     planner: str,
     time_limit: float,
-    first: MovingAIQuery,
     seed: int | None,
+    run: str,
 ) -> list[QueryResult]:
-    """One chunk, on its worker, with the solver of the run whose first query is ``first``."""
-    solver = _solver(map_file, planner, time_limit, first.start, first.goal, seed)
+    """One chunk, on its worker, with the worker's solver of the run ``run``."""
+    solver = _solver(map_file, planner, time_limit, seed, run)
     return [solver.solve(query.start, query.goal) for query in queries]
 
 
 @functools.lru_cache(maxsize=1)
 def _solver(
-    map_file: Path, planner: str, time_limit: float, start: Point, goal: Point, seed: int | None
+    map_file: Path, planner: str, time_limit: float, seed: int | None, run: str
 ) -> QuerySolver:
     if seed is not None:
         seed_ompl(seed)
     world = load_movingai_map(map_file)
-    return QuerySolver(world, load_robot(), planner, world.resolution, time_limit, start, goal)
+    return QuerySolver(world, load_robot(), planner, world.resolution, time_limit)
 
 
 def _forget_solver() -> None:
@@ -334,8 +338,7 @@ def random_scenarios(
         raise GridplanInputError(
             f"the number of random queries must be a whole number >= 1, got {count!r}"
         )
-    (x0, y0), _ = world.bounds
-    ss = make_setup(start=(x0, y0), goal=(x0, y0), world=world, robot=robot)
+    ss = make_setup(world=world, robot=robot)
     si = ss.getSpaceInformation()
     spec = GridSpec.from_space(si.getStateSpace(), resolution)
     validity = ValidityGrid.undecided(spec)

@@ -25,6 +25,7 @@ DEPOT = Path(__file__).resolve().parents[1] / "data" / "ros-maps" / "depot" / "d
 START, GOAL = (2.0, 2.0), (28.0, 13.0)
 QUERY = [f"--start={START[0]},{START[1]}", f"--goal={GOAL[0]},{GOAL[1]}"]
 CLEARANCE = ["--objective", "clearance:0.8,3"]
+SHUT_IN = (18.3, 3.2)  # a goal in a closed room of the depot
 
 
 def run(*arguments: object) -> tuple[int, str, str]:
@@ -102,9 +103,7 @@ def test_a_weighted_search_expands_fewer_nodes_within_its_bound(plans):
 @pytest.mark.parametrize("objective", [ObjectiveChoice(), ObjectiveChoice("clearance", 0.8, 3.0)])
 def test_the_plan_figure_colours_the_cost_field_of_an_objective_other_than_length(objective):
     world = load_world(DEPOT)
-    solver = QuerySolver(
-        world, load_robot(), "ModifiedAStar", 0.05, 10.0, START, GOAL, objective=objective
-    )
+    solver = QuerySolver(world, load_robot(), "ModifiedAStar", 0.05, 10.0, objective=objective)
     result = solver.solve(START, GOAL)
     simplified, _ = solver.trajectory(result.path)
     figure = plan_figure(solver, result, path_points(simplified), START, GOAL)
@@ -136,10 +135,13 @@ def test_bad_objectives_and_weights_are_refused_before_anything_is_written(
 
 def test_a_study_records_the_objective_and_each_runs_cost(tmp_path):
     scenarios = tmp_path / "scenarios.yaml"
-    scenarios.write_text(f"across: {{start: {list(START)}, goal: {list(GOAL)}}}\n")
+    scenarios.write_text(
+        f"across: {{start: {list(START)}, goal: {list(GOAL)}}}\n"
+        f"shut_in: {{start: {list(START)}, goal: {list(SHUT_IN)}}}\n"
+    )
     status, _, _ = run(
         "compare", "--world", DEPOT, "--scenarios", scenarios, "--planners",
-        "ModifiedAStar,RRTConnect", "--runs", "1", "--time-limit", "5", *CLEARANCE,
+        "ModifiedAStar,RRTConnect", "--runs", "1", "--time-limit", "3", *CLEARANCE,
         "--weight", "1.5", "--out", tmp_path, "--no-progress",
     )  # fmt: skip
     assert status == 0
@@ -149,9 +151,8 @@ def test_a_study_records_the_objective_and_each_runs_cost(tmp_path):
     assert "searched with weight 1.5" in table
     assert "| length (m) | cost |" in table
     with sqlite3.connect(folder / "depot.db") as db:
-        assert db.execute("SELECT objective, heuristic_weight FROM experiments").fetchall() == [
-            ("clearance:0.8,3", 1.5)
-        ]
+        recorded = set(db.execute("SELECT objective, heuristic_weight FROM experiments"))
+        assert recorded == {("clearance:0.8,3", 1.5)}
         runs = db.execute(
             "SELECT plannerConfigs.name, solution_length, objective_cost FROM runs "
             "JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id WHERE solved = 1"
@@ -162,3 +163,14 @@ def test_a_study_records_the_objective_and_each_runs_cost(tmp_path):
     length, cost = costs["ModifiedAStar"]
     assert cost > length
     assert (folder / "paths_across.png").exists()
+    # Every status is named in the log and the database, INFEASIBLE too.
+    log = (folder / "depot.shut_in.log").read_text()
+    assert "|Crash|Abort|Infeasible\n" in log
+    with sqlite3.connect(folder / "depot.db") as db:
+        (status,) = db.execute(
+            "SELECT enums.description FROM runs JOIN experiments ON runs.experimentid = "
+            "experiments.id JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id JOIN "
+            "enums ON enums.name = 'status' AND enums.value = runs.status WHERE "
+            "experiments.scenario = 'shut_in' AND plannerConfigs.name = 'geometric_ModifiedAStar'"
+        ).fetchone()
+    assert status == "Infeasible"
