@@ -99,7 +99,7 @@ def test_study_writes_logs_database_table_and_figures(small_study):
     assert names == sorted(
         ["small.case1.log", "small.case1-paper-grid.log", "small.case3.log",
          "small.case3-paper-grid.log", "small.db", "table1.md", "scenarios.yaml",
-         "boxplots.png", "paths_case3.png", "expanded_case3.png"]
+         "boxplots.png", "paths_case1.png", "paths_case3.png", "expanded_case3.png"]
     )  # fmt: skip
     assert sorted(result.logs) == sorted(result.folder.glob("*.log"))
     assert not [p for p in config.out.iterdir() if p.name.startswith(".")]  # no staging left

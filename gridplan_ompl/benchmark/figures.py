@@ -109,7 +109,8 @@ def paths_figure(
         ax.plot([], [], color=colour(name), linestyle="--", label=f"{name}: "
                 f"{_no_solution(recorder, name)}")  # fmt: skip
     _mark_query(ax, scenario)
-    ax.set_title(f"{case}: first solution of each planner")
+    solved = recorder.paths or recorder.grid_paths
+    ax.set_title(f"{case}: " + ("first solution of each planner" if solved else "no path found"))
     figure.legend(loc="outside right upper", fontsize=8)
     return figure
 
@@ -227,7 +228,7 @@ def write_figures(
     """
     written = []
     for case, recorder in recorders.items():
-        if recorder.paths or recorder.grid_paths:
+        if recorder.runs:  # a case no planner solved shows its query and why
             figure = paths_figure(scenarios[case], recorder, world, robot, cost)
             written.append(_save(figure, folder / f"paths_{case}.png"))
         if recorder.grid_paths:
