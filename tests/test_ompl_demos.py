@@ -69,7 +69,7 @@ def checker_calls(point2d, monkeypatch):
 def test_each_connected_maze_is_solved_asking_the_checker_less_than_once_a_pixel(
     point2d, checker_calls, name, planner_class
 ):
-    # How fast (within SimpleSetup's default second) is benchmarks/maze_benchmark.py's to
+    # How fast (within SimpleSetup's default second) is benchmarks/ompl_demos_benchmark.py's to
     # measure; what makes it fast is checked here: the cells and moves the search reaches
     # are asked about, not the whole grid (an eager grid asks about 3 times per pixel).
     environment, start, goal = maze_setup(point2d, name, planner_class)
@@ -85,7 +85,7 @@ def test_each_connected_maze_is_solved_asking_the_checker_less_than_once_a_pixel
 
 def test_the_maze_without_a_way_through_is_infeasible_not_a_timeout(point2d):
     environment, _, _ = maze_setup(point2d, "big", ModifiedAStar)
-    # Within 1 s on a quiet machine (benchmarks/maze_benchmark.py); here, whenever it ends.
+    # Within 1 s on a quiet machine (benchmarks/ompl_demos_benchmark.py); here, whenever it ends.
     assert environment.ss_.solve(60.0).getStatus() == ob.PlannerStatus.INFEASIBLE
 
 
