@@ -26,7 +26,7 @@ from gridplan_ompl.world import load_world
 # the tests read every robot file for real once (subprocesses inherit it).
 os.environ["GRIDPLAN_CACHE_DIR"] = tempfile.mkdtemp(prefix="gridplan-cache-")
 # Validity grids are built for real in every test (which counts the checker's calls);
-# tests/test_grid_cache.py turns the grid cache on where it tests it.
+# tests/grid/test_cache.py turns the grid cache on where it tests it.
 os.environ["GRIDPLAN_NO_CACHE"] = "1"
 
 
