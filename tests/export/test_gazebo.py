@@ -33,7 +33,7 @@ from gridplan_ompl.world.stl import read_stl
 
 from ..support.maps import pixel_centre, write_corridor_map
 
-REPORT_SOURCE = Path(__file__).parents[1] / "sdformat" / "sdformat_report.cpp"
+REPORT_SOURCE = Path(__file__).parent / "sdformat" / "sdformat_report.cpp"
 INSTALL_HINT = "apt-get install libsdformat-dev sdformat-sdf g++ pkg-config"
 
 Report = Callable[[Path], dict]

@@ -1,14 +1,10 @@
 """What grid planners share: one validity grid per checker and resolution, released with
 the checker; search arrays reused from one query to the next with the answers of fresh
-ones; and a process that compiles the kernels says so once (exit noise: tests/test_problem.py)."""
+ones (that a process compiling the kernels says so once: tests/planners/test_warm_up.py)."""
 
 from __future__ import annotations
 
 import gc
-import os
-import subprocess
-import sys
-import textwrap
 import weakref
 
 import numpy as np
@@ -130,37 +126,6 @@ def test_reused_search_arrays_give_the_answers_of_fresh_ones(planner_class):
         if status == EXACT:
             np.testing.assert_array_equal(reused.last_path, fresh.last_path)
     assert statuses == {EXACT, ob.PlannerStatus.INFEASIBLE}
-
-
-def test_a_process_that_compiles_the_kernels_says_so_once(tmp_path):
-    script = textwrap.dedent(
-        """
-        from gridplan_ompl import JumpAStar, ModifiedAStar, make_setup
-
-        ss = make_setup(scenario="case3")
-        for planner in (ModifiedAStar, JumpAStar, JumpAStar):
-            ss.clear()
-            ss.setPlanner(planner(ss.getSpaceInformation()))
-            # Compiling takes seconds: a short limit would end the first solve midway.
-            ss.solve(120.0)
-            assert ss.haveExactSolutionPath()
-        """
-    )
-    environment = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    outputs = [
-        subprocess.run(
-            [sys.executable, "-c", script],
-            capture_output=True,
-            text=True,
-            timeout=300,
-            env=environment,
-            check=True,
-        )
-        for _ in range(2)
-    ]
-    counts = [(out.stdout + out.stderr).count("compiled its numba kernels") for out in outputs]
-    assert counts == [1, 0]
-    assert any(tmp_path.iterdir())  # numba wrote its cache where it was told
 
 
 def test_search_arrays_given_back_are_lent_again_reset_and_one_set_is_kept():

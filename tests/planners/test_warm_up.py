@@ -1,5 +1,9 @@
 """A grid planner's setup runs every compiled kernel its solve needs, so the first solve of
-a process spends none of its time limit compiling or loading them."""
+a process spends none of its time limit compiling or loading them; and a process that
+compiles the kernels says so once.
+
+Each claim is a fresh process's. The processes start two at a time in one fixture (each is
+one core's work, mostly numba compiling or loading kernels), so that their costs overlap."""
 
 from __future__ import annotations
 
@@ -7,6 +11,10 @@ import json
 import os
 import subprocess
 import sys
+import textwrap
+from pathlib import Path
+
+import pytest
 
 SCRIPT = """
 import json, sys
@@ -43,10 +51,64 @@ print(json.dumps(report))
 """
 
 
-def test_the_first_solve_of_a_process_compiles_nothing():
-    run = subprocess.run(
-        [sys.executable, "-c", SCRIPT], capture_output=True, text=True, check=True, timeout=600
-    )
+COMPILES_ONCE = textwrap.dedent(
+    """
+    from gridplan_ompl import JumpAStar, ModifiedAStar, make_setup
+
+    ss = make_setup(scenario="case3")
+    for planner in (ModifiedAStar, JumpAStar, JumpAStar):
+        ss.clear()
+        ss.setPlanner(planner(ss.getSpaceInformation()))
+        # Compiling takes seconds: a short limit would end the first solve midway.
+        ss.solve(120.0)
+        assert ss.haveExactSolutionPath()
+    """
+)
+
+
+def _start(arguments: list[str], cache: Path | None = None) -> subprocess.Popen:
+    """A Python process with these arguments; with ``cache``, numba's cache is that folder."""
+    environment = {**os.environ} if cache is None else {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    return subprocess.Popen(
+        [sys.executable, *arguments],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=environment,
+    )  # fmt: skip
+
+
+def _finish(process: subprocess.Popen) -> subprocess.CompletedProcess:
+    stdout, stderr = process.communicate(timeout=600)
+    return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory) -> dict:
+    """The processes of this module's tests, two at a time; a numba cache folder each claim
+    needs empty is the empty one made for it, and ``compiles once, cached`` starts only once
+    ``compiles once`` has filled its cache."""
+    folder = tmp_path_factory.mktemp("warm-up")
+    fresh, once = folder / "fresh-install-cache", folder / "compiles-once-cache"
+    plan = [
+        "-m", "gridplan_ompl.cli", "plan", "--case", "case3", "--planner", "ModifiedAStar",
+        "--time-limit", "1", "--out", str(folder / "plan"),
+    ]  # fmt: skip
+    done: dict = {"fresh install cache": fresh, "compiles once cache": once}
+    first = {
+        "fresh install": _start(plan, fresh),
+        "compiles once": _start(["-c", COMPILES_ONCE], once),
+    }
+    done |= {name: _finish(process) for name, process in first.items()}
+    done["fresh install cached anything"] = any(fresh.iterdir())
+    second = {
+        "first solve": _start(["-c", SCRIPT]),
+        "compiles once, cached": _start(["-c", COMPILES_ONCE], once),
+    }
+    done |= {name: _finish(process) for name, process in second.items()}
+    return done
+
+
+def test_the_first_solve_of_a_process_compiles_nothing(runs):
+    run = runs["first solve"]
+    assert run.returncode == 0, run.stderr
     report = json.loads(run.stdout.strip().splitlines()[-1])
     assert set(report) == {
         "GridAStar",
@@ -61,17 +123,19 @@ def test_the_first_solve_of_a_process_compiles_nothing():
         assert seen["new"] == {}, (name, seen["new"])
 
 
-def test_a_fresh_install_plans_within_a_one_second_limit(tmp_path):
+def test_a_fresh_install_plans_within_a_one_second_limit(runs):
     """An empty numba cache, as on a fresh install: the kernels compile for seconds in the
     planner's setup, before `gridplan plan` starts its time limit."""
-    environment = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
-    run = subprocess.run(
-        [
-            sys.executable, "-m", "gridplan_ompl.cli", "plan", "--case", "case3",
-            "--planner", "ModifiedAStar", "--time-limit", "1", "--out", str(tmp_path / "plan"),
-        ],
-        capture_output=True, text=True, timeout=600, env=environment,
-    )  # fmt: skip
+    run = runs["fresh install"]
     assert run.returncode == 0, run.stdout + run.stderr
     assert "Exact solution" in run.stdout
-    assert any((tmp_path / "cache").iterdir())  # it did compile: nothing was cached before
+    assert runs["fresh install cached anything"]  # it did compile: nothing was cached before
+
+
+def test_a_process_that_compiles_the_kernels_says_so_once(runs):
+    outputs = [runs["compiles once"], runs["compiles once, cached"]]
+    for out in outputs:
+        assert out.returncode == 0, out.stderr
+    counts = [(out.stdout + out.stderr).count("compiled its numba kernels") for out in outputs]
+    assert counts == [1, 0]
+    assert any(runs["compiles once cache"].iterdir())  # numba wrote its cache where it was told
