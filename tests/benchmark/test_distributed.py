@@ -433,15 +433,16 @@ def test_movingai_with_workers_prints_the_in_process_report_and_leaves_no_proces
         "print(sorted(m for m in sys.modules if m.split('.')[0] in ('dask', 'distributed'))); "
         "sys.exit(status)"
     )
-    local = subprocess.run(
-        [sys.executable, "-c", in_process], capture_output=True, text=True, timeout=120
-    )
+    # The cluster's run starts first: its workers start up while the in-process one plans.
     remote = subprocess.Popen(
         [sys.executable, "-m", "gridplan_ompl.cli", "movingai", scen, "--workers", "2"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+    )
+    local = subprocess.run(
+        [sys.executable, "-c", in_process], capture_output=True, text=True, timeout=120
     )
     out, err = remote.communicate(timeout=120)
     assert (local.returncode, remote.returncode) == (0, 0), err
