@@ -106,6 +106,43 @@ def _compare_command(out: Path, name: str, cases: str, planners: str, seconds: s
     ]  # fmt: skip
 
 
+@pytest.fixture(scope="module")
+def commands(tmp_path_factory) -> dict[str, tuple[Path, subprocess.CompletedProcess]]:
+    """The processes of this module's tests that need no other first, started together so
+    that their start-up and planning overlap: each with the folder it ran in."""
+    folder = tmp_path_factory.mktemp("commands")
+    commands = {
+        "case1": lambda out: _compare_command(
+            out, "case1", "case1", "RRTstar,PRMstar,kBITstar", "0.5"
+        ),
+        "compare": lambda out: _compare_command(out, "cli", "case3", "JumpAStar,RRTConnect", "1"),
+        "unknown planner": lambda out: [
+            sys.executable, "-m", "gridplan_ompl.cli", "compare", "--cases", "case3",
+            "--planners", "Foo", "--out", str(out),
+        ],
+        "simple_setup example": lambda out: [sys.executable, str(EXAMPLES / "simple_setup.py")],
+        "benchmark example": lambda out: [sys.executable, str(EXAMPLES / "benchmark.py")],
+    }  # fmt: skip
+    started = {}
+    for name, command in commands.items():
+        cwd = folder / name.replace(" ", "_")
+        cwd.mkdir()
+        started[name] = (
+            cwd,
+            subprocess.Popen(
+                command(cwd), cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+            ),
+        )
+    done = {}
+    for name, (cwd, process) in started.items():
+        stdout, stderr = process.communicate(timeout=300)
+        done[name] = (
+            cwd,
+            subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr),
+        )
+    return done
+
+
 def _urdf_radius() -> float:
     """The collision cylinder's radius, read from the URDF directly."""
     root = ElementTree.parse(ROOT / "robot" / "turtlebot2.urdf").getroot()
@@ -293,10 +330,9 @@ def test_differences_speak_of_what_this_study_ran(small_study):
     )
 
 
-def test_case1_as_the_readme_tells_it_for_ompls_planners(tmp_path):
+def test_case1_as_the_readme_tells_it_for_ompls_planners(commands):
     """RRTstar and PRMstar refuse the invalid start; kBITstar searches until its limit."""
-    command = _compare_command(tmp_path, "case1", "case1", "RRTstar,PRMstar,kBITstar", "0.5")
-    run = _run(command, tmp_path)  # in a process of its own: kBITstar leaks at exit
+    tmp_path, run = commands["case1"]  # in a process of its own: kBITstar leaks at exit
     assert run.returncode == 0, run.stderr
     table = (tmp_path / "case1" / "table1.md").read_text()
     assert (
@@ -397,9 +433,9 @@ def test_a_study_that_fails_midway_leaves_no_folder_that_looks_complete(tmp_path
     assert [p.name for p in tmp_path.iterdir()] == ["broken"]
 
 
-def test_command_line_compare_runs_a_study_and_prints_the_summary(tmp_path):
-    command = _compare_command(tmp_path, "cli", "case3", "JumpAStar,RRTConnect", "1")
-    run = _run(command, tmp_path)
+def test_command_line_compare_runs_a_study_and_prints_the_summary(commands):
+    tmp_path, run = commands["compare"]
+    command = run.args
     assert run.returncode == 0, run.stderr
     assert "| case3 | JumpAStar | 1/1 |" in run.stdout
     database = tmp_path / "cli" / "cli.db"
@@ -411,20 +447,20 @@ def test_command_line_compare_runs_a_study_and_prints_the_summary(tmp_path):
     again = _run(command, tmp_path)
     assert again.returncode == 2
     assert "already exists" in again.stderr and "Traceback" not in again.stderr
-    unknown = _run([*command[:5], "case3", "--planners", "Foo", "--out", str(tmp_path)], tmp_path)
+    _, unknown = commands["unknown planner"]
     assert unknown.returncode == 2 and "unknown planner(s) Foo" in unknown.stderr
 
 
-def test_the_simple_setup_example_runs_to_completion(tmp_path):
-    run = _run([sys.executable, str(EXAMPLES / "simple_setup.py")], tmp_path)
+def test_the_simple_setup_example_runs_to_completion(commands):
+    _, run = commands["simple_setup example"]
     assert run.returncode == 0, run.stderr
     assert "leaked" not in run.stderr
     assert "Exact solution" in run.stdout and "trajectory:" in run.stdout
 
 
-def test_a_plain_ompl_benchmark_gets_the_grid_statistics_with_one_call(tmp_path):
+def test_a_plain_ompl_benchmark_gets_the_grid_statistics_with_one_call(commands):
     """examples/benchmark.py runs an ordinary ompl.tools.Benchmark through run_benchmark."""
-    run = _run([sys.executable, str(EXAMPLES / "benchmark.py")], tmp_path)
+    tmp_path, run = commands["benchmark example"]
     assert run.returncode == 0, run.stderr
     assert "leaked" not in run.stderr
     assert run.stdout.count("mean time") == 4
