@@ -35,7 +35,7 @@ from gridplan_ompl.planners import search
 from gridplan_ompl.trajectory.inputs import path_points
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from tests.gridworld import (
+from tests.support.gridworld import (
     MOVINGAI,
     array_setup,
     movingai_queries,

@@ -33,7 +33,7 @@ WHEEL_ARMATURE = 1e-3
 # 10 ms, and a speed lag at the full wheel acceleration (28.5 rad/s^2) of
 # J * 28.5 / kv = 0.3 rad/s (1.5 % of the 20 rad/s limit). Against RK4 at a 0.1 ms step,
 # this servo at the 1 ms step ends a 1.6 s run of full acceleration, in-place turn and
-# curve within 3 mm of the same place (tests/test_simulation.py checks it).
+# curve within 3 mm of the same place (tests/simulation/test_model.py checks it).
 WHEEL_SERVO_GAIN = 0.3
 
 # Sliding friction of tyre on floor: rubber on a hard indoor floor is about 1. MuJoCo takes
