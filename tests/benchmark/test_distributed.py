@@ -35,9 +35,9 @@ from gridplan_ompl.cli import main
 from gridplan_ompl.errors import GridplanInputError, GridplanTaskError
 from gridplan_ompl.planners import ModifiedAStar
 from gridplan_ompl.planners.registry import PlannerEntry, register, unregister
+from gridplan_ompl.runs import cluster as cluster_module
 from gridplan_ompl.runs.cluster import (
     ALLOWED_FAILURES,
-    CONNECT_TIMEOUT,
     Cluster,
     Task,
     dask_client,
@@ -514,7 +514,9 @@ def test_bad_cluster_options_are_one_line_errors(capsys, options, message):
     assert err.count("\n") == 1
 
 
-def test_an_unreachable_scheduler_is_an_error_after_a_short_wait(capsys):
+def test_an_unreachable_scheduler_is_an_error_after_a_short_wait(capsys, monkeypatch):
+    # The wait is CONNECT_TIMEOUT, whatever its value: a shorter one makes a shorter test.
+    monkeypatch.setattr(cluster_module, "CONNECT_TIMEOUT", 1.0)
     with _port_nothing_listens_on() as port:
         status = main(
             ["movingai", str(MOVINGAI / "arena.map.scen"), "--scheduler", f"tcp://127.0.0.1:{port}"]
@@ -522,8 +524,7 @@ def test_an_unreachable_scheduler_is_an_error_after_a_short_wait(capsys):
     err = capsys.readouterr().err
     assert status == 2
     assert err.startswith(
-        f"gridplan movingai: error: no Dask scheduler answered at tcp://127.0.0.1:{port} "
-        f"within {CONNECT_TIMEOUT:g} s"
+        f"gridplan movingai: error: no Dask scheduler answered at tcp://127.0.0.1:{port} within 1 s"
     )
     assert err.count("\n") == 1
 

@@ -141,7 +141,7 @@ def test_a_study_records_the_objective_and_each_runs_cost(tmp_path):
     )
     status, _, _ = run(
         "compare", "--world", DEPOT, "--scenarios", scenarios, "--planners",
-        "ModifiedAStar,RRTConnect", "--runs", "1", "--time-limit", "3", *CLEARANCE,
+        "ModifiedAStar,RRTConnect", "--runs", "1", "--time-limit", "1", *CLEARANCE,
         "--weight", "1.5", "--out", tmp_path, "--no-progress",
     )  # fmt: skip
     assert status == 0
