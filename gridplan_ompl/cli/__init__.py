@@ -59,6 +59,12 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(joined_points(sys.argv[1:] if argv is None else argv))
     from ..grid.progress import showing_builds
 
+    # Each line reaches a pipe (| tee, | head) when it is printed, as on a terminal, and a
+    # reader that went away is seen at the next line, not at exit.
+    reconfigure = getattr(sys.stdout, "reconfigure", None)
+    if reconfigure is not None:
+        reconfigure(line_buffering=True)
+
     apply_cache_option(args)
     try:
         with showing_builds(build_bar):
