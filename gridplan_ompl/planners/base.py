@@ -269,6 +269,8 @@ class GridPlanner(ob.Planner):
                 if self._builds_whole(graph) and not self._build(graph, ptc):
                     raise _Stop(ob.PlannerStatus.TIMEOUT)
             cell_cost = self._cell_cost(graph)
+            if cell_cost is not None:
+                self._warn_if_approximate()
             start_node = self._join(graph, start, True, ptc, validity_timer)
             if start_node is None:
                 raise _Stop(ob.PlannerStatus.INVALID_START, "the start reaches no free grid cell")
@@ -316,16 +318,21 @@ class GridPlanner(ob.Planner):
                 f"{type(objective).__name__}); use ModifiedAStar, GridAStar or JumpAStar",
                 ou.OMPL_ERROR,
             )
-        diagonal = math.sqrt(2.0) * self.resolution
-        if factors is not None and integration_step(objective) < diagonal * (1 - 1e-9):
-            ou.OMPL_WARN(
-                f"{self.getName()}: the objective integrates every "
-                f"{integration_step(objective):g} m, finer than the grid's diagonal moves "
-                f"({diagonal:g} m), which are weighed by their two cells' factors: the path "
-                "is optimal for that approximation, its reported cost is the objective's; "
-                f"give the objective integration_step={diagonal:g} to make it exact"
-            )
         return factors
+
+    def _warn_if_approximate(self) -> None:
+        """A line in OMPL's log when the objective integrates more finely than the grid's
+        moves, which the search weighs by their two cells alone."""
+        step = integration_step(self.getProblemDefinition().getOptimizationObjective())
+        diagonal = math.sqrt(2.0) * self.resolution
+        if step < diagonal * (1 - 1e-9):
+            ou.OMPL_WARN(
+                f"{self.getName()}: the objective integrates every {step:g} m, finer than the "
+                f"grid's diagonal moves ({diagonal:g} m), which are weighed by their two cells' "
+                "factors: the path is optimal for that approximation, its reported cost is "
+                f"the objective's; give the objective integration_step={diagonal:g} to make "
+                "it exact"
+            )
 
     def _target(
         self, graph: SearchGraph, ptc: ob.PlannerTerminationCondition, validity_timer: _Timer
