@@ -147,7 +147,8 @@ def test_ten_times_the_limits_cannot_be_executed(controller, too_fast, turtlebot
 
 def test_cli_simulates_a_case_and_writes_consistent_files(tmp_path, capsys):
     out = tmp_path / "sim"
-    assert main(["simulate", "--case", "case3", "--out", str(out)]) == 0
+    options = ["--objective", "clearance:0.6,3", "--weight", "1.5"]
+    assert main(["simulate", "--case", "case3", *options, "--out", str(out)]) == 0
     printed = capsys.readouterr().out
     assert "JumpAStar, tracking" in printed and "0 contacts" in printed
     assert sorted(p.name for p in out.iterdir()) == [
@@ -165,6 +166,7 @@ def test_cli_simulates_a_case_and_writes_consistent_files(tmp_path, capsys):
     assert report["contact_count"] == len(report["contacts"]) == 0
     start, goal = load_scenarios()["case3"]
     assert report["start"] == list(start) and report["goal"] == list(goal)
+    assert (report["objective"], report["weight"]) == ("clearance:0.6,3", 1.5)
     final_error = np.hypot(x[-1] - goal[0], y[-1] - goal[1])
     # From positions written to 0.1 mm.
     assert final_error == pytest.approx(report["final_error"]["position"], abs=1e-4)
