@@ -22,6 +22,7 @@ from gridplan_ompl import (
     ModifiedAStar,
     ThetaStar,
 )
+from gridplan_ompl.collision import OccupancyDiskModel
 from gridplan_ompl.grid.directions import DIRECTIONS
 
 from .occupancy_maps import RESOLUTION, centre, map_setup, open_setup, set_ends
@@ -265,3 +266,27 @@ def test_ompls_planners_optimise_the_same_clearance_objective():
     state[0], state[1] = centre((20, 15))
     factor = objective.stateCost(state).value()
     assert factor >= 1.0 and math.isfinite(factor)
+
+
+def test_the_clearance_field_is_computed_in_setup_not_in_the_solves_time(monkeypatch):
+    asked: list[int] = []
+    original = OccupancyDiskModel.clearances
+
+    def counting(self, points, up_to=math.inf):
+        asked.append(len(points))
+        return original(self, points, up_to)
+
+    monkeypatch.setattr(OccupancyDiskModel, "clearances", counting)
+    ss = map_setup(room(3))  # a checker of its own: a grid no other test has filled
+    si = ss.getSpaceInformation()
+    set_ends(ss, (1, 1), (38, 28))
+    objective = ClearanceObjective(si, 0.6, 3.0, integration_step=DIAGONAL)
+    ss.getProblemDefinition().setOptimizationObjective(objective)
+    ss.setPlanner(ModifiedAStar(si, resolution=RESOLUTION))
+    ss.setup()
+    cells = 40 * 30
+    assert sum(asked) >= cells  # every cell centre's clearance
+    before = sum(asked)
+    assert ss.solve(10.0).getStatus() == EXACT
+    # The solve asks only about its path's points, for the cost it reports.
+    assert 0 < sum(asked) - before < cells / 4
