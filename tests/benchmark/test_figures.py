@@ -13,6 +13,7 @@ from ompl import geometric as og
 from ompl import tools as ot
 
 from gridplan_ompl import (
+    ClearanceObjective,
     GridAStar,
     JumpAStar,
     ModifiedAStar,
@@ -22,6 +23,7 @@ from gridplan_ompl import (
 )
 from gridplan_ompl.benchmark import run_benchmark
 from gridplan_ompl.benchmark.figures import FOOTPRINT_SPACING, expanded_figure, paths_figure
+from gridplan_ompl.planners.objectives import cost_field
 from gridplan_ompl.world import ZOOM_MARGIN, Scenario, load_world
 
 from ..support.maps import write_corridor_map
@@ -174,3 +176,22 @@ def test_expanded_figure_has_a_panel_for_every_grid_planner_that_ran(partly_solv
     ]
     labels = [text.get_text() for text in figure.legends[0].get_texts()]
     assert {"free", "occupied", "path", "start", "goal"} <= set(labels)
+
+
+def test_the_paths_figure_colours_an_objectives_cost_field_with_a_colour_bar(
+    partly_solved, turtlebot
+):
+    world, scenario, recorder = partly_solved
+    ss = make_setup(scenario=scenario, world=world, robot=turtlebot)
+    si = ss.getSpaceInformation()
+    field = cost_field(si, ClearanceObjective(si, 0.6, 3.0), 0.05)
+    assert cost_field(si, None, 0.05) is None  # path length: nothing to colour
+    spec, factors = field
+    assert factors.shape == spec.shape
+    free = np.isfinite(factors)
+    assert free.any() and (~free).any()  # blocked cells left clear
+    assert factors[free].min() >= 1.0 and factors[free].max() > 1.5
+    plain = paths_figure(scenario, recorder, world, turtlebot)
+    coloured = paths_figure(scenario, recorder, world, turtlebot, field)
+    assert (len(plain.axes), len(coloured.axes)) == (1, 2)
+    assert "cost factor" in coloured.axes[1].get_ylabel()
