@@ -129,7 +129,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="do not draw the progress bar (drawn only when stderr is a terminal)",
     )
-    add_objective_options(parser, "the planners")
+    add_objective_options(parser, one_planner=False)
     add_cache_option(parser)
     add_cluster_options(parser, "the study, one task per planner and experiment")
 

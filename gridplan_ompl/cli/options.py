@@ -155,8 +155,9 @@ def add_planner_option(parser: argparse.ArgumentParser, default: str) -> None:
     )
 
 
-def add_objective_options(parser: argparse.ArgumentParser, planners: str) -> None:
-    """``--objective`` and ``--weight``: what the planners optimise, how greedily."""
+def add_objective_options(parser: argparse.ArgumentParser, one_planner: bool) -> None:
+    """``--objective`` and ``--weight``: what the planners optimise, how greedily (of one
+    ``--planner``, or of a study's planners)."""
     parser.add_argument(
         "--objective",
         default="length",
@@ -167,13 +168,18 @@ def add_objective_options(parser: argparse.ArgumentParser, planners: str) -> Non
         f"factor in 1/m, default {ObjectiveChoice().cost_scaling_factor:g}; e.g. "
         "clearance:0.6,3.0), which OMPL's planners optimise too (default: %(default)s)",
     )
+    weighted = ", ".join(weighted_planners())
+    whose = (
+        f"of the planner, if it takes one ({weighted}; another refuses any weight but 1)"
+        if one_planner
+        else f"of the planners that take one ({weighted}; the others search as always)"
+    )
     parser.add_argument(
         "--weight",
         type=float,
         default=1.0,
         metavar="W",
-        help=f"heuristic weight (>= 1) of {planners} that take one "
-        f"({', '.join(weighted_planners())}): a path costs at most W times the optimum, "
+        help=f"heuristic weight (>= 1) {whose}: a path costs at most W times the optimum, "
         "found with fewer expanded nodes (default: %(default)g, optimal)",
     )
 
@@ -336,7 +342,7 @@ def add_query_run_options(parser: argparse.ArgumentParser, planner: str) -> None
     )
     add_map_topic_option(parser)
     add_planner_option(parser, planner)
-    add_objective_options(parser, "the planner, if it is one")
+    add_objective_options(parser, one_planner=True)
     add_cache_option(parser)
 
 
