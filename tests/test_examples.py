@@ -6,6 +6,8 @@ from __future__ import annotations
 import csv
 import importlib.util
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -20,11 +22,16 @@ def _example(name: str):
     return module
 
 
-def test_own_checker_plans_with_a_plain_function_and_the_second_planner_reuses_its_answers(
-    capsys,
-):
-    _example("own_checker").main()
-    lines = capsys.readouterr().out.splitlines()
+def test_own_checker_plans_with_a_plain_function_and_the_second_planner_reuses_its_answers():
+    """Run as its page says, in a process of its own: the grids kept for OMPL's wrapper of
+    the function are let go at exit, so nanobind reports no leak."""
+    run = subprocess.run(
+        [sys.executable, str(EXAMPLES / "own_checker.py")],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    assert "leak" not in run.stderr + run.stdout
+    lines = run.stdout.splitlines()
     found = [
         re.fullmatch(
             r"(\w+): Exact solution, ([\d.]+) m in (\d+) states; (\d+) nodes expanded, "
@@ -32,6 +39,7 @@ def test_own_checker_plans_with_a_plain_function_and_the_second_planner_reuses_i
             line,
         )
         for line in lines
+        if not line.startswith("Info:")
     ]
     assert len(found) == 2 and all(found)
     (first, length_a, _, _, calls_a), (second, length_b, states_b, _, calls_b) = (
