@@ -45,9 +45,11 @@ def lab_model(lab_world, turtlebot):
     return CollisionModel(lab_world.mesh, turtlebot)
 
 
-@pytest.fixture(autouse=True, scope="session")
+@pytest.fixture(autouse=True)
 def quiet_ompl():
-    """OMPL's per-solve INFO lines drown pytest's output; warnings and errors stay."""
+    """OMPL's per-solve INFO lines drown pytest's output; warnings and errors stay. Set
+    for every test: the command line sets OMPL's (process-wide) level as its options say,
+    and a test that reads OMPL's warnings must not depend on which test ran before it."""
     from ompl import util as ou
 
     ou.setLogLevel(ou.LOG_WARN)
