@@ -33,11 +33,17 @@ CHECK_SPACING = 0.01
 
 
 def clean_polyline(points: FloatArray) -> FloatArray:
-    """Drop repeated consecutive points and interior points on a straight line."""
+    """Drop repeated consecutive points and interior points on a straight line. The first
+    and the last point are kept as they are: of the points that repeat the path's end,
+    the last one stays, so that a trajectory ends exactly where its path does."""
     kept = [points[0]]
     for point in points[1:]:
         if math.dist(point, kept[-1]) > REPEAT_DISTANCE:
             kept.append(point)
+    while len(kept) > 1 and math.dist(kept[-2], points[-1]) <= REPEAT_DISTANCE:
+        kept.pop()
+    if len(kept) > 1:
+        kept[-1] = points[-1]
     # Dropping a point changes its neighbours' turns, which may then fall below the angle.
     while True:
         cleaned = _drop_collinear(kept)

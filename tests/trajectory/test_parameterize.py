@@ -13,7 +13,7 @@ import types
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from matplotlib.figure import Figure
 from ompl import base as ob
@@ -504,6 +504,8 @@ polylines = st.lists(st.tuples(coordinate, coordinate), min_size=1, max_size=7)
     heading=st.none() | st.floats(-10.0, 10.0),
     tolerance=st.floats(1e-4, 0.3),
 )
+# Its last point repeats the one before (1.000001 - 1.0 is just below a micrometre).
+@example(points=[(0.0, 0.0), (3.0, 0.0), (1.0, 1.0), (1.000001, 1.0)], heading=None, tolerance=0.25)
 def test_random_polylines_stay_within_limits(robot, points, heading, tolerance):
     si = make_si()
     path = np.array(points)
@@ -515,8 +517,10 @@ def test_random_polylines_stay_within_limits(robot, points, heading, tolerance):
         assert max(ratios.values()) <= 1.0, (mode, ratios)
         start, end = trajectory.at(0.0), trajectory.at(trajectory.duration)
         assert (start.x, start.y) == pytest.approx(tuple(path[0]), abs=1e-9)
-        # Points within 1 micrometre of each other are one point.
-        assert (end.x, end.y) == pytest.approx(tuple(path[-1]), abs=1e-6)
+        if trajectory.duration > 0:
+            assert (end.x, end.y) == pytest.approx(tuple(path[-1]), abs=1e-9)
+        else:  # every point within a micrometre of the start: one point
+            assert (end.x, end.y) == pytest.approx(tuple(path[-1]), abs=1e-6)
         for state in (start, end):
             assert abs(state.v) < 1e-9 and abs(state.omega) < 1e-9
         if len(trajectory.polyline) > 1:
