@@ -17,6 +17,13 @@ if "MUTANT_UNDER_TEST" in os.environ:
 
     settings.register_profile("mutation", phases=[Phase.explicit, Phase.reuse, Phase.generate])
     settings.load_profile("mutation")
+elif os.environ.get("CI") == "true":
+    # A red build must mean that a change broke something: under CI hypothesis draws the
+    # same examples every run; elsewhere each run explores new ones.
+    from hypothesis import settings
+
+    settings.register_profile("ci", derandomize=True)
+    settings.load_profile("ci")
 
 from gridplan_ompl.collision import CollisionModel
 from gridplan_ompl.robot import load_robot
