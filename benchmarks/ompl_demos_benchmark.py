@@ -18,8 +18,8 @@ One run of each (OMPL's planners draw their own random numbers); the machine is 
 
 from __future__ import annotations
 
-import importlib.util
 import math
+import sys
 import time
 from pathlib import Path
 
@@ -37,17 +37,17 @@ from gridplan_ompl import (
 )
 from gridplan_ompl.problem import status_text
 
-ROOT = Path(__file__).resolve().parent.parent
-MAZES = ROOT / "tests" / "data" / "ompl-mazes"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.support.ompl_demos import (
+    MAZES,
+    free_square,
+    maze_setup,
+    optimal_planning_problem,
+    point2d_demo,
+)
+
 CELL = 4.0  # pixels: the mazes' corridors are 10 pixels wide or more
 OURS = (GridAStar, ModifiedAStar, JumpAStar, JumpPointSearch, ThetaStar)
-
-
-def demo():
-    spec = importlib.util.spec_from_file_location("point2d_maze", ROOT / "examples/point2d_maze.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def planners(resolution: float) -> dict[str, object]:
@@ -67,13 +67,8 @@ def maze_run(point2d, maze: Path, make) -> tuple[str, float, int, float]:
 
     point2d.Plane2DEnvironment.isStateValid = counting
     try:
-        environment = point2d.Plane2DEnvironment(str(maze))
+        environment, _, _ = maze_setup(point2d, maze, make)
         ss = environment.ss_
-        start, goal = environment.markers()
-        a, b = ss.getStateSpace().allocState(), ss.getStateSpace().allocState()
-        (a[0], a[1]), (b[0], b[1]) = start, goal
-        ss.setStartAndGoalStates(a, b)
-        ss.setPlanner(make(ss.getSpaceInformation()))
         ss.setup()
         calls[0] = 0
         began = time.perf_counter()
@@ -86,7 +81,7 @@ def maze_run(point2d, maze: Path, make) -> tuple[str, float, int, float]:
 
 
 def mazes() -> None:
-    point2d = demo()
+    point2d = point2d_demo()
     for maze in sorted(MAZES.glob("*.ppm")):
         runs = {name: maze_run(point2d, maze, make) for name, make in planners(CELL).items()}
         connect, star = runs["RRTConnect"][3], runs["RRTstar"][3]
@@ -100,20 +95,6 @@ def mazes() -> None:
                 f"| {name} | {status} | {seconds:.3f} | {calls} | {length:.1f} "
                 f"| {length / connect:.3f} | {length / star:.3f} |"
             )
-
-
-def free_square(is_valid) -> og.SimpleSetup:
-    """OMPL's tests/pytests/geo_env.py: [-1, 1]^2, start (-0.5, -0.5), goal (0.5, 0.5)."""
-    space = ob.RealVectorStateSpace(2)
-    space.setBounds(-1.0, 1.0)
-    si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(is_valid)
-    si.setup()
-    start, goal = si.allocState(), si.allocState()
-    start[0], start[1], goal[0], goal[1] = -0.5, -0.5, 0.5, 0.5
-    ss = og.SimpleSetup(si)
-    ss.setStartAndGoalStates(start, goal)
-    return ss
 
 
 def slow_checker() -> None:
@@ -139,16 +120,6 @@ def slow_checker() -> None:
             print(
                 f"| {resolution:g} | {name} | {status_text(status)} | {seconds:.2f} | {calls[0]} |"
             )
-
-
-class CircleChecker(ob.StateValidityChecker):
-    """OptimalPlanning.py's checker: the unit square less a disc of radius 0.25."""
-
-    def isValid(self, state: ob.State) -> bool:
-        return self.clearance(state) > 0.0
-
-    def clearance(self, state: ob.State) -> float:
-        return math.hypot(state[0] - 0.5, state[1] - 0.5) - 0.25
 
 
 class DemoClearanceObjective(ob.StateCostIntegralObjective):
@@ -179,15 +150,7 @@ def optimal_planning() -> None:
         for name, make in planners(resolution).items():
             if name == "RRTConnect":
                 continue  # it optimises nothing
-            space = ob.RealVectorStateSpace(2)
-            space.setBounds(0.0, 1.0)
-            si = ob.SpaceInformation(space)
-            si.setStateValidityChecker(CircleChecker(si))
-            si.setup()
-            start, goal = space.allocState(), space.allocState()
-            start[0], start[1], goal[0], goal[1] = 0.0, 0.0, 1.0, 1.0
-            pdef = ob.ProblemDefinition(si)
-            pdef.setStartAndGoalStates(start, goal)
+            si, pdef = optimal_planning_problem()
             objective = make_objective(si)
             pdef.setOptimizationObjective(objective)
             planner = make(si)

@@ -5,47 +5,34 @@ of OptimalPlanning.py (a planner driven alone, ``solve(seconds)``)."""
 
 from __future__ import annotations
 
-import importlib.util
 import math
 import time
-from pathlib import Path
 
 import pytest
 from ompl import base as ob
-from ompl import geometric as og
 
 from gridplan_ompl import GridAStar, JumpAStar, JumpPointSearch, ModifiedAStar, ThetaStar
 
-ROOT = Path(__file__).resolve().parents[2]
-MAZES = Path(__file__).parents[1] / "data" / "ompl-mazes"
+from ..support.ompl_demos import (
+    MAZES,
+    free_square,
+    maze_setup,
+    optimal_planning_problem,
+    point2d_demo,
+)
+
 EXACT = ob.PlannerStatus.EXACT_SOLUTION
 # Our cell is 4 x 4 pixels: the mazes' corridors are 10 pixels wide or more.
 CELL = 4.0
 
 
-def example():
-    spec = importlib.util.spec_from_file_location(
-        "point2d_maze", ROOT / "examples" / "point2d_maze.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.fixture(scope="module")
 def point2d():
-    return example()
+    return point2d_demo()
 
 
-def maze_setup(point2d, name: str, planner_class):
-    environment = point2d.Plane2DEnvironment(str(MAZES / f"{name}.ppm"))
-    ss = environment.ss_
-    start, goal = environment.markers()
-    a, b = ss.getStateSpace().allocState(), ss.getStateSpace().allocState()
-    (a[0], a[1]), (b[0], b[1]) = start, goal
-    ss.setStartAndGoalStates(a, b)
-    ss.setPlanner(planner_class(ss.getSpaceInformation(), resolution=CELL))
-    return environment, start, goal
+def demo_maze(point2d, name: str, planner_class):
+    return maze_setup(point2d, MAZES / f"{name}.ppm", lambda si: planner_class(si, resolution=CELL))
 
 
 @pytest.fixture
@@ -72,7 +59,7 @@ def test_each_connected_maze_is_solved_asking_the_checker_less_than_once_a_pixel
     # How fast (within SimpleSetup's default second) is benchmarks/ompl_demos_benchmark.py's to
     # measure; what makes it fast is checked here: the cells and moves the search reaches
     # are asked about, not the whole grid (an eager grid asks about 3 times per pixel).
-    environment, start, goal = maze_setup(point2d, name, planner_class)
+    environment, start, goal = demo_maze(point2d, name, planner_class)
     ss = environment.ss_
     assert ss.solve(60.0).getStatus() == EXACT
     pixels = environment.ppm_.getWidth() * environment.ppm_.getHeight()
@@ -84,32 +71,15 @@ def test_each_connected_maze_is_solved_asking_the_checker_less_than_once_a_pixel
 
 
 def test_the_maze_without_a_way_through_is_infeasible_not_a_timeout(point2d):
-    environment, _, _ = maze_setup(point2d, "big", ModifiedAStar)
+    environment, _, _ = demo_maze(point2d, "big", ModifiedAStar)
     # Within 1 s on a quiet machine (benchmarks/ompl_demos_benchmark.py); here, whenever it ends.
     assert environment.ss_.solve(60.0).getStatus() == ob.PlannerStatus.INFEASIBLE
 
 
 def test_the_demos_ten_solves_after_clear_each_find_the_path(point2d):
-    environment, start, goal = maze_setup(point2d, "thin", ThetaStar)
+    environment, start, goal = demo_maze(point2d, "thin", ThetaStar)
     assert environment.plan(start, goal)
     assert environment.ss_.getProblemDefinition().getSolutionCount() == 10
-
-
-def free_square(is_valid) -> og.SimpleSetup:
-    """OMPL's tests/pytests/geo_env.py: [-1, 1]^2, start (-0.5, -0.5), goal (0.5, 0.5)."""
-    space = ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(-1)
-    bounds.setHigh(1)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(is_valid)
-    si.setup()
-    start, goal = si.allocState(), si.allocState()
-    start[0], start[1], goal[0], goal[1] = -0.5, -0.5, 0.5, 0.5
-    ss = og.SimpleSetup(si)
-    ss.setStartAndGoalStates(start, goal)
-    return ss
 
 
 def test_the_test_suites_one_millisecond_checker_is_solved_within_its_five_seconds():
@@ -148,27 +118,11 @@ def test_in_free_space_the_path_runs_straight_from_the_exact_start_to_the_exact_
         assert len(points) == 2
 
 
-class CircleChecker(ob.StateValidityChecker):
-    """OptimalPlanning.py's checker: the unit square less a disc of radius 0.25 in the
-    middle."""
-
-    def isValid(self, state: ob.State) -> bool:
-        return math.hypot(state[0] - 0.5, state[1] - 0.5) - 0.25 > 0.0
-
-
 @pytest.mark.parametrize(
     "planner_class", [GridAStar, ModifiedAStar, JumpAStar, JumpPointSearch, ThetaStar]
 )
 def test_optimal_plannings_flow_runs_with_the_planner_alone(planner_class):
-    space = ob.RealVectorStateSpace(2)
-    space.setBounds(0.0, 1.0)
-    si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(CircleChecker(si))
-    si.setup()
-    start, goal = space.allocState(), space.allocState()
-    start[0], start[1], goal[0], goal[1] = 0.0, 0.0, 1.0, 1.0
-    pdef = ob.ProblemDefinition(si)
-    pdef.setStartAndGoalStates(start, goal)
+    si, pdef = optimal_planning_problem()
     objective = ob.PathLengthOptimizationObjective(si)
     pdef.setOptimizationObjective(objective)
     planner = planner_class(si, resolution=0.05)

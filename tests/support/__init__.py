@@ -1,2 +1,2 @@
 """Test helpers shared by several subjects: OMPL problems on arrays, map files, spaces,
-Dask faults and a pseudo-terminal."""
+OMPL's own demos, Dask faults and a pseudo-terminal."""
