@@ -192,26 +192,25 @@ class InverseClearance(ob.StateCostIntegralObjective):
     ],
 )
 def test_objectives_the_grid_cannot_weigh_are_refused_by_name(objective_class, message, capfd):
-    ss = open_setup()
-    si = ss.getSpaceInformation()
-    set_ends(ss, (2, 2), (28, 2))
-    ss.getProblemDefinition().setOptimizationObjective(objective_class(si))
-    ss.setPlanner(ModifiedAStar(si, resolution=RESOLUTION))
-    capfd.readouterr()
-    assert ss.solve(5.0).getStatus() == ob.PlannerStatus.ABORT
-    assert message in capfd.readouterr().err
+    assert message in _aborted_solve_log(capfd, objective_class, ModifiedAStar)
 
 
 @pytest.mark.parametrize("planner_class", [JumpPointSearch, ThetaStar])
 def test_planners_of_path_length_only_refuse_another_objective(planner_class, capfd):
+    log = _aborted_solve_log(capfd, ClearanceObjective, planner_class)
+    assert f"{planner_class.__name__} optimises path length only" in log
+
+
+def _aborted_solve_log(capfd, objective_class, planner_class) -> str:
+    """What OMPL's log says of a solve for ``objective_class`` that the planner aborts."""
     ss = open_setup()
     si = ss.getSpaceInformation()
     set_ends(ss, (2, 2), (28, 2))
-    ss.getProblemDefinition().setOptimizationObjective(ClearanceObjective(si))
+    ss.getProblemDefinition().setOptimizationObjective(objective_class(si))
     ss.setPlanner(planner_class(si, resolution=RESOLUTION))
     capfd.readouterr()
     assert ss.solve(5.0).getStatus() == ob.PlannerStatus.ABORT
-    assert f"{planner_class.__name__} optimises path length only" in capfd.readouterr().err
+    return capfd.readouterr().err
 
 
 def test_a_long_motion_past_an_obstacle_costs_what_passing_it_costs():
