@@ -38,8 +38,8 @@ from gridplan_ompl import (
 from gridplan_ompl.problem import status_text
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.support.data import OMPL_MAZES
 from tests.support.ompl_demos import (
-    MAZES,
     free_square,
     maze_setup,
     optimal_planning_problem,
@@ -82,7 +82,7 @@ def maze_run(point2d, maze: Path, make) -> tuple[str, float, int, float]:
 
 def mazes() -> None:
     point2d = point2d_demo()
-    for maze in sorted(MAZES.glob("*.ppm")):
+    for maze in sorted(OMPL_MAZES.glob("*.ppm")):
         runs = {name: maze_run(point2d, maze, make) for name, make in planners(CELL).items()}
         connect, star = runs["RRTConnect"][3], runs["RRTstar"][3]
         print(f"\n### Maze {maze.stem} (SimpleSetup's default 1 s)\n")

@@ -47,10 +47,10 @@ from gridplan_ompl.runs.queries import CHUNK_QUERIES, solve_queries
 from gridplan_ompl.runs.staging import unfinished_results
 from gridplan_ompl.world import load_movingai_map, load_movingai_queries, load_scenarios
 
+from ..support.data import MOVINGAI
 from ..support.faults import PlannerOnWorkers, crash, grid_a_star_named_crash
 from ..support.terminal import gridplan_in_terminal
 
-MOVINGAI = Path(__file__).parents[1] / "data" / "movingai"
 PLANNERS = ("ModifiedAStar", "JumpAStar")
 # Run properties that do not depend on timing or on OMPL's random path simplification.
 RESULT_COLUMNS = (

@@ -18,7 +18,8 @@ from gridplan_ompl.planners.registry import make_planner
 from gridplan_ompl.world import OccupancyWorld, load_movingai_queries
 from gridplan_ompl.world.occupancy import OCCUPIED
 
-MOVINGAI = Path(__file__).parents[1] / "data" / "movingai"
+from ..support.data import MOVINGAI
+
 PLANNERS = ("ModifiedAStar", "JumpAStar", "JumpPointSearch")
 NUMBER = re.compile(r"[-+]?(0x[0-9a-f]+|\d+(\.\d*)?(e[-+]?\d+)?)")
 

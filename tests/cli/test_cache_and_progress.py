@@ -9,7 +9,9 @@ from pathlib import Path
 
 from gridplan_ompl.cli import main, options
 
-ARENA = Path(__file__).resolve().parents[1] / "data" / "movingai" / "arena.map.scen"
+from ..support.data import MOVINGAI
+
+ARENA = MOVINGAI / "arena.map.scen"
 
 
 def cached_grids(folder: Path) -> list[Path]:

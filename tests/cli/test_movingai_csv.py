@@ -6,12 +6,13 @@ from __future__ import annotations
 import contextlib
 import csv
 import io
-from pathlib import Path
 
 from gridplan_ompl.cli import main
 from gridplan_ompl.world import load_movingai_queries
 
-ARENA = Path(__file__).resolve().parents[1] / "data" / "movingai" / "arena.map.scen"
+from ..support.data import MOVINGAI
+
+ARENA = MOVINGAI / "arena.map.scen"
 
 
 def test_the_csv_gives_the_published_length_as_printed_and_ours_to_eight_decimals(tmp_path):

@@ -21,7 +21,8 @@ from gridplan_ompl.runs.queries import QuerySolver
 from gridplan_ompl.trajectory.inputs import path_points
 from gridplan_ompl.world import load_world
 
-DEPOT = Path(__file__).resolve().parents[1] / "data" / "ros-maps" / "depot" / "depot.yaml"
+from ..support.data import DEPOT
+
 START, GOAL = (2.0, 2.0), (28.0, 13.0)
 QUERY = [f"--start={START[0]},{START[1]}", f"--goal={GOAL[0]},{GOAL[1]}"]
 CLEARANCE = ["--objective", "clearance:0.8,3"]

@@ -23,6 +23,7 @@ from gridplan_ompl.cli.show import show_figure
 from gridplan_ompl.runs.queries import QuerySolver
 from gridplan_ompl.world import Scenario, load_world, occupancy_mesh
 
+from ..support.data import DEPOT, MOVINGAI
 from ..support.maps import (
     CORRIDOR_ORIGIN,
     CORRIDOR_SIZE,
@@ -36,9 +37,6 @@ from ..support.maps import (
     write_pgm,
 )
 
-DATA = Path(__file__).parents[1] / "data"
-DEPOT = DATA / "ros-maps" / "depot" / "depot.yaml"
-MOVINGAI = DATA / "movingai"
 CORRIDOR_START, CORRIDOR_GOAL = pixel_centre(10, 40), pixel_centre(70, 40)
 DEPOT_START, DEPOT_GOAL = (2.0, 2.0), (28.0, 13.0)
 

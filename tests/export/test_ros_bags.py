@@ -30,6 +30,7 @@ from gridplan_ompl.world import OCCUPIED, UNKNOWN, load_world, read_map_yaml
 from gridplan_ompl.world.ros_bag import INSTALL_HINT, meant_float32
 from gridplan_ompl.world.ros_map import map_server_values, read_map_image
 
+from ..support.data import DATA, DEPOT
 from ..support.maps import (
     blocked_squares,
     path_clearance,
@@ -38,8 +39,6 @@ from ..support.maps import (
     write_room_stl,
 )
 
-DATA = Path(__file__).parents[1] / "data"
-DEPOT = DATA / "ros-maps" / "depot" / "depot.yaml"
 DEPOT_START, DEPOT_GOAL = (2.0, 2.0), (28.0, 13.0)
 COSTMAP_BAG = DATA / "ros-bags" / "turtlebot3-costmaps" / "base_cmaps.bag"
 GLOBAL_COSTMAP = "/move_base/global_costmap/costmap"

@@ -13,8 +13,8 @@ from ompl import base as ob
 
 from gridplan_ompl import GridAStar, JumpAStar, JumpPointSearch, ModifiedAStar, ThetaStar
 
+from ..support.data import OMPL_MAZES
 from ..support.ompl_demos import (
-    MAZES,
     free_square,
     maze_setup,
     optimal_planning_problem,
@@ -32,7 +32,9 @@ def point2d():
 
 
 def demo_maze(point2d, name: str, planner_class):
-    return maze_setup(point2d, MAZES / f"{name}.ppm", lambda si: planner_class(si, resolution=CELL))
+    return maze_setup(
+        point2d, OMPL_MAZES / f"{name}.ppm", lambda si: planner_class(si, resolution=CELL)
+    )
 
 
 @pytest.fixture

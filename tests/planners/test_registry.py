@@ -4,7 +4,6 @@ log, table and figures, and QuerySolver; unknown names are refused by name."""
 from __future__ import annotations
 
 import sqlite3
-from pathlib import Path
 
 import pytest
 
@@ -24,7 +23,7 @@ from gridplan_ompl.planners.registry import (
     weighted_planners,
 )
 
-MOVINGAI = Path(__file__).parents[1] / "data" / "movingai"
+from ..support.data import MOVINGAI
 
 
 class ToyAStar(GridAStar):

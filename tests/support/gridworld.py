@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import itertools
 import math
-from pathlib import Path
 
 import numpy as np
 from hypothesis import strategies as st
@@ -16,7 +15,8 @@ from scipy.sparse.csgraph import dijkstra
 
 from gridplan_ompl.trajectory.geometry import clean_polyline
 
-MOVINGAI = Path(__file__).parents[1] / "data" / "movingai"
+from .data import MOVINGAI
+
 EXACT = ob.PlannerStatus.EXACT_SOLUTION
 INFEASIBLE = ob.PlannerStatus.INFEASIBLE
 

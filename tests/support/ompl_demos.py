@@ -14,15 +14,12 @@ from types import ModuleType
 from ompl import base as ob
 from ompl import geometric as og
 
-ROOT = Path(__file__).resolve().parents[2]
-MAZES = ROOT / "tests" / "data" / "ompl-mazes"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def point2d_demo() -> ModuleType:
     """examples/point2d_maze.py, OMPL's Point2DPlanning.py with our planner, as a module."""
-    spec = importlib.util.spec_from_file_location(
-        "point2d_maze", ROOT / "examples" / "point2d_maze.py"
-    )
+    spec = importlib.util.spec_from_file_location("point2d_maze", EXAMPLES / "point2d_maze.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

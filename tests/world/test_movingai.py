@@ -27,9 +27,9 @@ from gridplan_ompl.world.movingai import (
     map_beside,
 )
 
+from ..support.data import MOVINGAI
 from ..support.gridworld import read_movingai_map
 
-MOVINGAI = Path(__file__).parents[1] / "data" / "movingai"
 MAPS = ("arena", "den312d")
 
 

@@ -4,7 +4,6 @@ a corridor map and on Nav2's depot map."""
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -31,6 +30,7 @@ from gridplan_ompl.world import (
 )
 from gridplan_ompl.world.ros_map import MAX_MAP_CELLS
 
+from ..support.data import DEPOT
 from ..support.maps import (
     CORRIDOR_ORIGIN,
     CORRIDOR_RESOLUTION,
@@ -47,7 +47,6 @@ from ..support.maps import (
     write_pgm,
 )
 
-DEPOT = Path(__file__).parents[1] / "data" / "ros-maps" / "depot" / "depot.yaml"
 IMAGE_MODES = {"L": 1, "LA": 2, "RGB": 3, "RGBA": 4}
 
 
