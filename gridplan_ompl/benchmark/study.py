@@ -112,9 +112,9 @@ class Experiment:
 
     @property
     def name(self) -> str:
-        # Planner Arena names an experiment by the last word of the benchmark's name.
         """The experiment's name in the log: the case's, with ``-paper-grid`` on the paper's
         grid."""
+        # Planner Arena names an experiment by the last word of the benchmark's name.
         return f"{self.case.name}-paper-grid" if self.paper_grid else self.case.name
 
 

@@ -103,7 +103,6 @@ class ClearanceObjective(ob.OptimizationObjective):
         return ob.Cost(length / pieces * float(factors.sum() - 0.5 * (factors[0] + factors[-1])))
 
     def motionCostHeuristic(self, a: ob.State, b: ob.State) -> ob.Cost:
-        # Every factor is at least 1: the length never overestimates.
         """The motion's length: every factor is at least 1, so it never overestimates."""
         return ob.Cost(self.getSpaceInformation().distance(a, b))
 

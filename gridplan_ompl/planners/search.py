@@ -254,8 +254,8 @@ class SearchState:
 
     @property
     def generated(self) -> int:
-        # Before its first kernel call, a reset search still lists the last one's nodes.
         """Nodes generated so far by this search (0 before its first kernel call)."""
+        # Before its first kernel call, a reset search still lists the last one's nodes.
         return int(self.counters[GENERATED]) if self.counters[GENERATIONS] else 0
 
     @property

@@ -79,8 +79,8 @@ class SharedGrid:
         return state
 
     def return_search(self, state: SearchState) -> None:
-        # One idle set is enough: planners on one setup solve one after the other.
         """Keep a finished search's arrays for the next planner (one idle set at most)."""
+        # One idle set is enough: planners on one setup solve one after the other.
         if not self.idle_searches:
             self.idle_searches.append(state)
 
