@@ -152,10 +152,10 @@ class QuerySolver:
         regions = {"start": sizes[start_region], "goal": sizes[goal_region]}
         closed = min(regions, key=lambda end: regions[end])
         other = "goal" if closed == "start" else "start"
+        x, y = start if closed == "start" else goal
         area = spec.resolution**2
         return (
-            f"the {closed} ({(start if closed == 'start' else goal)[0]:g}, "
-            f"{(start if closed == 'start' else goal)[1]:g}) lies in a closed region of "
+            f"the {closed} ({x:g}, {y:g}) lies in a closed region of "
             f"{regions[closed]:,} free cells ({regions[closed] * area:.3g} m^2) that no move "
             f"joins to the {other}'s region of {regions[other]:,} cells "
             f"({regions[other] * area:.3g} m^2)"
